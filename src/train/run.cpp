@@ -307,7 +307,11 @@ int run_training(const TrainOptions& opt) {
     if (crossed(cfg.evaluation.every)) {
       const Evaluation e =
           summarise(rl::evaluate(*eval_env, td3, cfg.evaluation.episodes, eval_seed));
-      const bool best = e.return_mean > rs.best_eval;
+      // The actor changes at the policy_delay-th update; an evaluation of the initial actor
+      // (before learning starts) is recorded but cannot become best_actor.h5: a residual actor
+      // starts as the user's pass-through and could otherwise win on return alone.
+      const bool trained = trainer.updates() >= cfg.td3.policy_delay;
+      const bool best = trained && e.return_mean > rs.best_eval;
       if (best) {
         rs.best_eval = e.return_mean;
         rs.best_params = td3.actor().params();
@@ -349,7 +353,8 @@ int run_training(const TrainOptions& opt) {
   // 5. The end: a final evaluation, the last checkpoint and the exported actors.
   const Evaluation fin =
       summarise(rl::evaluate(*eval_env, td3, cfg.evaluation.final_episodes, derive_seed(cfg.seed, 5)));
-  if (rs.evals == 0) {  // no periodic evaluation ran: the final actor is the best known
+  if (rs.best_eval == -std::numeric_limits<double>::infinity()) {
+    // No periodic evaluation of a trained actor ran: the final actor is the best known.
     rs.best_eval = fin.return_mean;
     rs.best_params = td3.actor().params();
     save_actor_file(rs.best_params, dir / "best_actor.h5");

@@ -249,3 +249,44 @@ TEST(TrainCli, ExportCarriesTheOutputFilter) {
   EXPECT_DOUBLE_EQ(deploy::load_actor((out / "best_actor.h5").string()).meta.output_filter_alpha, 0.5);
   fs::remove_all(out);
 }
+
+// (env_steps, best) of every eval.csv row, in order.
+std::vector<std::pair<long, std::string>> best_column(const fs::path& eval_csv) {
+  std::stringstream in(test::slurp(eval_csv));
+  std::string line;
+  std::getline(in, line);  // header: episode, env_steps, ..., best
+  EXPECT_EQ(line.substr(line.rfind(',') + 1), "best");
+  std::vector<std::pair<long, std::string>> rows;
+  while (std::getline(in, line)) {
+    const size_t a = line.find(',') + 1;
+    rows.emplace_back(std::stol(line.substr(a, line.find(',', a) - a)),
+                      line.substr(line.rfind(',') + 1));
+  }
+  return rows;
+}
+
+TEST(TrainCli, BestActorIsNeverTheUntrainedActor) {
+  // Evaluations every episode; no update before 100 steps. The evaluations before it are
+  // written but cannot be best; the first one after it is.
+  const fs::path out = test::fresh_dir("train_best_untrained");
+  const auto r = run_cdds("train --config configs/smoke.yaml --set evaluation.every=1 "
+                          "--set train.warmup=100 --set train.total_episodes=12 --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto rows = best_column(out / "eval.csv");
+  ASSERT_EQ(rows.size(), 12u);
+  size_t untrained = 0;
+  while (untrained < rows.size() && rows[untrained].first < 100) ++untrained;
+  ASSERT_GE(untrained, 2u);
+  ASSERT_LT(untrained, rows.size());
+  for (size_t i = 0; i < untrained; ++i) EXPECT_EQ(rows[i].second, "0") << "row " << i;
+  EXPECT_EQ(rows[untrained].second, "1");
+  fs::remove_all(out);
+
+  // No update at all: no evaluation is best and best_actor.h5 is the final actor.
+  const fs::path none = test::fresh_dir("train_best_none");
+  ASSERT_EQ(run_cdds("train --config configs/smoke.yaml --set evaluation.every=1 "
+                     "--set train.warmup=4000 --out " + none.string()).exit_code, 0);
+  for (const auto& row : best_column(none / "eval.csv")) EXPECT_EQ(row.second, "0");
+  expect_same_actor(none / "best_actor.h5", none / "actor.h5");
+  fs::remove_all(none);
+}

@@ -4,7 +4,8 @@
 //   <out>/metrics.csv     one row per training episode
 //   <out>/eval.csv        one row per periodic deterministic evaluation
 //   <out>/checkpoint.h5   the latest checkpoint (every checkpoint.every episodes, on SIGINT/SIGTERM, at the end)
-//   <out>/best_actor.h5   the actor with the best evaluation return so far (wheelchair runs)
+//   <out>/best_actor.h5   the actor with the best evaluation return so far, among evaluations
+//                         after learning started (wheelchair runs)
 //   <out>/actor.h5        the final actor (wheelchair runs), the same format as `cdds export`
 //   <out>/summary.json    objective (mean return of the last 10 episodes) and final evaluation
 #pragma once
