@@ -1,11 +1,14 @@
 # Experiment 2, test 3 (paper Fig. 9c): from a room, head for a door, turning, and enter the
 # 0.91 m hallway behind it. The room is x in [0, 3.95]; the door (default 0.81 m) is in the wall
-# x = 4; the hallway is y in [1.545, 2.455], x in [4.05, 8], and B is its far end.
+# x = 4; the hallway is y in [1.545, 2.455], x in [4.05, 9], and B (x = 7.6) is 3.6 m in. The
+# goal region (x in [7, 8]) ends 1 m before the hallway's end wall: with the wall at its edge
+# (x = 8, as first written), entering it meant driving the chair's front to within 0.45 m of a
+# dead end.
 name: door_into_corridor
-arena: {width: 8, height: 6}
+arena: {width: 9, height: 6}
 walls:
-  - {center: [6.025, 0.7725], size: [3.95, 1.545], angle: 0}   # below the hallway
-  - {center: [6.025, 4.2275], size: [3.95, 3.545], angle: 0}   # above the hallway
+  - {center: [6.525, 0.7725], size: [4.95, 1.545], angle: 0}   # below the hallway
+  - {center: [6.525, 4.2275], size: [4.95, 3.545], angle: 0}   # above the hallway
 doors:
   - name: door
     from: [4, 0]
