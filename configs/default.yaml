@@ -1,18 +1,23 @@
-# What we recommend (docs/training.md has the runs behind every choice): an open 10 x 10 m room
-# with random boxes (worlds/train/open_boxes.yaml) where the pilot user's route is drivable, so
-# that following the user is usually right and the policy learns to deviate only near obstacles
-# (in the paper's maze the pilot heads through walls and the policy learned to ignore it); a
-# reward that pays for following rather than for staying alive (small alpha, larger beta/theta,
-# epsilon 0.15, K_c 10 spread over the last 10 steps); gamma 0.97; small networks, one update
-# per environment step, 300k steps (about 3.5 min on one thread), exploration noise 0.3 -> 0.05
-# over the first half of the run.
+# What we recommend (docs/training.md has the runs behind every choice, "Third pass" the last):
+# - worlds: an open 10 x 10 m room with random boxes kept 0.6 m off the pilot user's route
+#   (worlds/train/open_boxes.yaml, 3 episodes in 4), so that following the user is usually
+#   right and the policy learns to deviate only near obstacles (in the paper's maze the pilot
+#   heads through walls and the policy learned to ignore it), and a serpentine of 1.6-2.2 m
+#   corridors with six turns (worlds/train/corridors_turns.yaml, 1 in 4);
+# - a reward that pays for following rather than for staying alive (small alpha, larger
+#   beta/theta, epsilon 0.15, K_c 10 spread over the last 10 steps) plus a jerk penalty
+#   (k_jerk 0.02, Eq. 9 per step);
+# - gamma 0.97; small networks, one update per environment step at lr 3e-4, 600k steps (about
+#   7 min on one thread), exploration noise 0.3 -> 0.02 over the first half of the run.
 seed: 1
 env:
-  world: ../worlds/train/open_boxes.yaml
+  worlds:
+    - {file: ../worlds/train/open_boxes.yaml, weight: 3, overrides: [random_boxes.clearance_route=0.6]}
+    - {file: ../worlds/train/corridors_turns.yaml, weight: 1}
   max_steps: 500
   observation: {bins: 21}
   reward: {k_c: 10, d_s: 0.1, alpha: 0.25, beta: 2, theta: 2, k_v: 0.15, epsilon: 0.15,
-           k_omega: 1}
+           k_omega: 1, k_jerk: 0.02}
   user:
     mix: {wanderer: 0, pilot: 1}
 networks:
@@ -23,15 +28,15 @@ td3:
   gamma: 0.97
   tau: 0.005
   batch_size: 128
-  actor_lr: 1.0e-3
-  critic_lr: 1.0e-3
+  actor_lr: 3.0e-4
+  critic_lr: 3.0e-4
 train:
   schedule: per_step
   start_steps: 5000
   warmup: 5000
-  exploration: {sigma_start: 0.3, sigma_end: 0.05, decay_steps: 150000}
+  exploration: {sigma_start: 0.3, sigma_end: 0.02, decay_steps: 300000}
   delayed_reward: {n: 10, shape: linear}
-  total_steps: 300000
+  total_steps: 600000
   total_episodes: 0
   buffer_capacity: 1000000
   threads: 1

@@ -1,4 +1,4 @@
-# A candidate for the doors of Experiment 2 (docs/training.md, "Door sweep"): configs/default.yaml
+# A candidate for the doors of Experiment 2 (docs/training.md, "Door sweep"): configs/open_room.yaml
 # trained on a mixture of worlds, one drawn per episode: the open room with boxes (weight 3),
 # 0.95 m hallways with 0.85 m doors (1) and two rooms joined by a 0.9 m door (1). The base of
 # configs/sweeps/doors_random.yaml.

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: installs missing dependencies, builds cdds (Release), trains configs/default.yaml,
 # evaluates the trained policy against VFH+ and bare driving (brs) on worlds/eval, and prints the
-# table and the path of the report.
+# table and the path of the report. It evaluates the final actor (actor.h5), as policies/README.md
+# ships it: with configs/default.yaml it did better over seeds than best_actor.h5 (docs/training.md).
 # Usage: tools/run.sh [--short] [--config FILE] [--out DIR] [--runs N]
 #   --short   a 20,000-step version of the training run (about a minute), to try the pipeline
 set -euo pipefail
@@ -24,7 +25,7 @@ done
 
 tools/build.sh
 build/cdds train --config "$config" --out "$out" "${train_args[@]}"
-build/cdds eval --controllers cdds,vfh,brs --policy "$out/best_actor.h5" --runs "$runs" \
+build/cdds eval --controllers cdds,vfh,brs --policy "$out/actor.h5" --runs "$runs" \
   --out "$out/eval"
 echo
 cat "$out/eval/table.md"
