@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Judges the trials of a sweep by the evaluation suite rather than by the training objective:
 # exports each finished trial's actor, runs `cdds eval` on it (the cdds controller only; the
-# baselines do not depend on the trial) and ranks the trials in DIR/eval_leaderboard.csv.
+# baselines do not depend on the trial) and ranks the trials in DIR/eval_leaderboard.csv
+# (DIR/eval_leaderboard_best.csv with --which best).
 #
 # Usage: tools/sweep_eval.sh DIR [--which latest|best] [--runs N] [--jobs N] [--top N]
 #                            [--suite D] [--widths a:b:step] [--cdds PATH]
@@ -118,7 +119,8 @@ while IFS=$'\t' read -r id overrides; do
   printf '%s,%s%s\n' "$id" "${line#*$'\t'}" "${values:+,$values}" >> "$rows"
 done < "$dir/jobs.txt"
 
-board=$dir/eval_leaderboard.csv
+board=$dir/eval_leaderboard.csv  # the latest actors; the best ones rank in their own file
+[ "$which" = latest ] || board=$dir/eval_leaderboard_$which.csv
 {
   echo "rank,trial,successes,collisions${header}${keys:+,$keys}"
   sort -t, -k2,2nr -k3,3n "$rows" | awk '{ print NR "," $0 }'

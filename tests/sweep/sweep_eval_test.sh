@@ -43,6 +43,14 @@ sleep 1
 expect_rc "re-run" 0 "$repo/tools/sweep_eval.sh" sw --runs 1 --suite suite --cdds "$cdds"
 expect_eq "not evaluated again" "$before" "$(stat -c %Y sw/trials/0001/eval_latest/results.csv)"
 
+# --which best ranks in its own file and leaves the latest actors' leaderboard as it was.
+latest_board=$(cat $lb)
+expect_rc "--which best" 0 "$repo/tools/sweep_eval.sh" sw --which best --runs 1 --suite suite --cdds "$cdds"
+[ -f sw/eval_leaderboard_best.csv ] || fail "no eval_leaderboard_best.csv"
+[ -f sw/trials/0001/eval_best/results.csv ] || fail "no eval_best results"
+expect_eq "latest leaderboard kept" "$latest_board" "$(cat $lb)"
+expect_eq "best leaderboard rows" "2" "$(($(wc -l < sw/eval_leaderboard_best.csv) - 1))"
+
 expect_rc "--which" 2 "$repo/tools/sweep_eval.sh" sw --which first --cdds "$cdds"
 expect_match "--which message" "expected latest or best" "$(cat err)"
 expect_rc "--runs" 2 "$repo/tools/sweep_eval.sh" sw --runs 0 --cdds "$cdds"
