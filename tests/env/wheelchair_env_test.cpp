@@ -1,11 +1,13 @@
 #include "cdds/env/wheelchair_env.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "cdds/core/error.hpp"
@@ -17,9 +19,12 @@ namespace {
 
 std::string maze() { return std::string(CDDS_SOURCE_DIR) + "/worlds/maze_10x10.yaml"; }
 
-// A corridor world with the chair facing a wall 3 m ahead.
+// A corridor world with the chair facing a wall 3 m ahead. ctest runs every test case as its own
+// process, several at once: the name carries the process id, so that no test truncates the file
+// while another reads it.
 std::string write_wall_world() {
-  const std::string path = testing::TempDir() + "/wall_world.yaml";
+  const std::string path =
+      testing::TempDir() + "/wall_world_" + std::to_string(::getpid()) + ".yaml";
   std::ofstream(path) << "name: wall\narena: {width: 5, height: 3}\nstart: {pose: [1, 1.5, 0]}\n";
   return path;
 }
