@@ -35,7 +35,6 @@ constexpr int kRecent = 10;  // episodes in the objective (the paper's "last 10 
 struct RunState {
   double wall_time = 0;  // s of training over every session of the run
   double best_eval = -std::numeric_limits<double>::infinity();  // best evaluation return
-  int64_t evals = 0;     // periodic evaluations done
   Eigen::VectorXf best_params;       // actor parameters of the best evaluation
   std::deque<double> recent_return;  // returns of the last kRecent episodes
   std::deque<double> recent_collision;  // 1 if that episode terminated
@@ -43,7 +42,6 @@ struct RunState {
   void visit(StateVisitor& v) {
     v.doubles("run/wall_time", &wall_time, 1);
     v.doubles("run/best_eval", &best_eval, 1);
-    v.int64s("run/evals", &evals, 1);
     v.floats("run/best_params", best_params.data(), static_cast<size_t>(best_params.size()));
     int64_t n = static_cast<int64_t>(recent_return.size());
     v.int64s("run/recent_count", &n, 1);
@@ -317,7 +315,6 @@ int run_training(const TrainOptions& opt) {
         rs.best_params = td3.actor().params();
         save_actor_file(rs.best_params, dir / "best_actor.h5");
       }
-      ++rs.evals;
       std::vector<std::string> row = {std::to_string(done), std::to_string(trainer.env_steps()),
                                       io::fmt_number(e.return_mean), io::fmt_number(e.return_std),
                                       io::fmt_number(e.collision_rate), io::fmt_number(e.length_mean)};
