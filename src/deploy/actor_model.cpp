@@ -92,6 +92,16 @@ void validate_meta(const PolicyMeta& m, const std::string& source) {
     bad(source, "meta/output_filter_alpha",
         "must be in [0, 1) (0 = off), got " + number(m.output_filter_alpha));
   }
+  if (!(m.arbitration_free_range >= 0 && std::isfinite(m.arbitration_free_range))) {
+    bad(source, "meta/arbitration_free_range",
+        "must be finite and >= 0 m (0 = off), got " + number(m.arbitration_free_range));
+  }
+  if (m.arbitration_free_range > 0 &&
+      !(m.arbitration_full_range >= 0 && m.arbitration_full_range < m.arbitration_free_range)) {
+    bad(source, "meta/arbitration_full_range",
+        "must be in [0, arbitration_free_range = " + number(m.arbitration_free_range) +
+            ") m, got " + number(m.arbitration_full_range));
+  }
   const std::string layout = observation_layout(m.lidar_bins);
   if (!m.obs_layout.empty() && m.obs_layout != layout) {
     bad(source, "meta/obs_layout",
@@ -208,6 +218,8 @@ void save_actor(const std::string& path, const ActorModel& model) {
   f.write("meta/omega_max", &m.omega_max, {});
   f.write("meta/control_period", &m.control_period, {});
   f.write("meta/output_filter_alpha", &m.output_filter_alpha, {});
+  f.write("meta/arbitration_full_range", &m.arbitration_full_range, {});
+  f.write("meta/arbitration_free_range", &m.arbitration_free_range, {});
   f.write_string("meta/config_hash", m.config_hash);
   f.write_string("meta/git_revision", m.git_revision);
   f.set_attribute("", "format", kActorFormat);
@@ -289,6 +301,12 @@ ActorModel load_actor(const std::string& path) {
   if (f.has("meta/control_period")) m.control_period = f.read_double("meta/control_period");
   if (f.has("meta/output_filter_alpha")) {
     m.output_filter_alpha = f.read_double("meta/output_filter_alpha");
+  }
+  if (f.has("meta/arbitration_free_range")) {
+    m.arbitration_free_range = f.read_double("meta/arbitration_free_range");
+  }
+  if (f.has("meta/arbitration_full_range")) {
+    m.arbitration_full_range = f.read_double("meta/arbitration_full_range");
   }
   m.config_hash = f.read_string("meta/config_hash");
   m.git_revision = f.read_string("meta/git_revision");

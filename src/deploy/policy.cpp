@@ -73,6 +73,14 @@ Command Policy::finish(const float* bins, double v_user, double omega_user, doub
   }
   previous_ = c;
   has_previous_ = true;
+  const double w = actor_authority(
+      nearest_range(bins, m.lidar_bins, static_cast<float>(m.lidar_range_min),
+                    static_cast<float>(m.lidar_range_max)),
+      m.arbitration_full_range, m.arbitration_free_range);
+  if (w < 1) {
+    c.v_ref = w * c.v_ref + (1 - w) * v_user;
+    c.omega_ref = w * c.omega_ref + (1 - w) * omega_user;
+  }
   return c;
 }
 

@@ -1,5 +1,6 @@
 #include "cdds/env/wheelchair_env.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -58,6 +59,15 @@ WheelchairEnvConfig parse_wheelchair_env(io::MapReader& env, const std::string& 
   const std::string mode = env.get_choice("action_mode", "absolute", {"absolute", "residual"});
   c.action_mode =
       mode == "residual" ? deploy::ActionMode::kResidual : deploy::ActionMode::kAbsolute;
+  if (env.has("arbitration")) {
+    io::MapReader r = env.map("arbitration");
+    c.arbitration_free_range = r.get_in<double>("free_range", 1.5, 0.0, 1000.0);
+    c.arbitration_full_range = r.get_in<double>("full_range", 0.8, 0.0, 1000.0);
+    if (c.arbitration_free_range > 0 && !(c.arbitration_full_range < c.arbitration_free_range))
+      r.fail("full_range", "must be below free_range");
+    if (c.arbitration_free_range == 0) c.arbitration_full_range = 0;  // off
+    r.finish();
+  }
   {
     io::MapReader r = env.map("chair");
     c.chair = std::make_shared<const sim::ChairSpec>(sim::parse_chair(r));
@@ -175,6 +185,18 @@ StepResult WheelchairEnv::step(const Vec& action) {
   }
   v_prev_ = v_cmd;
   omega_prev_ = omega_cmd;
+  if (config_->arbitration_free_range > 0) {
+    const sim::LidarSpec& l = *config_->lidar;
+    const std::vector<float>& scan = sim_->scan();
+    float r = static_cast<float>(l.range_max);  // the minimum of the clipped scan, as its bins'
+    for (const float x : scan) {
+      if (!std::isnan(x)) r = std::min(r, std::max(x, static_cast<float>(l.range_min)));
+    }
+    const double w = deploy::actor_authority(r, config_->arbitration_full_range,
+                                             config_->arbitration_free_range);
+    v_cmd = w * v_cmd + (1 - w) * v_user_;
+    omega_cmd = w * omega_cmd + (1 - w) * omega_user_;
+  }
   const sim::WheelCommands previous_wheels = info_.wheel_commands;
   sim_->step(v_cmd, omega_cmd);
   ++steps_;

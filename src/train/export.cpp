@@ -31,6 +31,8 @@ deploy::ActorModel make_actor_model(const nn::Mlp& actor, const RunConfig& confi
   meta.omega_max = wc.chair->omega_max;
   meta.control_period = wc.chair->control_period;
   meta.output_filter_alpha = wc.output_filter;
+  meta.arbitration_full_range = wc.arbitration_full_range;
+  meta.arbitration_free_range = wc.arbitration_free_range;
   meta.action_mode = wc.action_mode;
   meta.config_hash = config.hash;
   meta.git_revision = git_revision;

@@ -290,6 +290,14 @@ TEST_F(ActorModelTest, InMemoryValidation) {
   m.meta.lidar_range_max = m.meta.lidar_range_min;
   EXPECT_THROW(validate_actor(m, "m"), InputError);
   m = model_;
+  m.meta.arbitration_free_range = 1.5;
+  m.meta.arbitration_full_range = 1.5;  // must be below free_range
+  EXPECT_THROW(validate_actor(m, "m"), InputError);
+  m.meta.arbitration_full_range = 0.8;
+  EXPECT_NO_THROW(validate_actor(m, "m"));
+  m.meta.arbitration_free_range = -1;
+  EXPECT_THROW(validate_actor(m, "m"), InputError);
+  m = model_;
   m.b.pop_back();
   EXPECT_THROW(validate_actor(m, "m"), InputError);
   EXPECT_THROW(make_zero_actor({25, 2}, {"relu", "tanh"}, meta_), InputError);

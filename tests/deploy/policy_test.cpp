@@ -190,6 +190,47 @@ TEST(Policy, OutputFilterIsAFirstOrderLowPass) {
   EXPECT_NEAR(c.v_ref, 0.0, 1e-9);
 }
 
+TEST(Policy, ArbitrationBlendsTowardsTheUserAwayFromObstacles) {
+  PolicyMeta meta;
+  meta.arbitration_full_range = 1.0;
+  meta.arbitration_free_range = 2.0;
+  Policy policy(make_zero_actor({25, 2}, {"linear"}, meta));  // a = 0: V = 0.5, Omega = 0
+  std::vector<float> bins(21, 6.f);
+  Command c = policy.act_bins(bins.data(), 0.2, 0.4, 0, 0);  // nothing within 2 m: the user's
+  EXPECT_DOUBLE_EQ(c.v_ref, 0.2);
+  EXPECT_DOUBLE_EQ(c.omega_ref, 0.4);
+  bins[7] = 1.5f;  // halfway: w = 0.5
+  c = policy.act_bins(bins.data(), 0.2, 0.4, 0, 0);
+  EXPECT_NEAR(c.v_ref, 0.5 * 0.5 + 0.5 * 0.2, 1e-6);
+  EXPECT_NEAR(c.omega_ref, 0.5 * 0.4, 1e-6);
+  bins[7] = std::nanf("");  // a NaN bin reads range_max
+  c = policy.act_bins(bins.data(), 0.2, 0.4, 0, 0);
+  EXPECT_DOUBLE_EQ(c.v_ref, 0.2);
+  bins[20] = 0.9f;  // within full_range: the actor's
+  c = policy.act_bins(bins.data(), 0.2, 0.4, 0, 0);
+  EXPECT_NEAR(c.v_ref, 0.5, 1e-6);
+  EXPECT_NEAR(c.omega_ref, 0.0, 1e-6);
+  // A raw scan gives the same nearest range as its bins.
+  std::vector<float> scan(360, 6.f);
+  scan[200] = 1.5f;
+  c = policy.act_scan(scan.data(), 360, 0.2, 0.4, 0, 0);
+  EXPECT_NEAR(c.v_ref, 0.35, 1e-6);
+}
+
+TEST(Policy, ArbitrationComesAfterTheOutputFilter) {
+  PolicyMeta meta;
+  meta.output_filter_alpha = 0.5;
+  meta.arbitration_full_range = 1.0;
+  meta.arbitration_free_range = 2.0;
+  Policy policy(probe_actor(0, meta));  // a1 = v_user / v_max: raw V = (v_user + 1) / 2
+  std::vector<float> bins(21, 6.f);
+  Command c = policy.act_bins(bins.data(), 1.0, 0, 0, 0);  // the user's command passes through
+  EXPECT_DOUBLE_EQ(c.v_ref, 1.0);
+  bins[0] = 0.5f;  // the filter ran all along: 0.5 * 1 + 0.5 * 0.5
+  c = policy.act_bins(bins.data(), 0.0, 0, 0, 0);
+  EXPECT_NEAR(c.v_ref, 0.75, 1e-6);
+}
+
 TEST(Policy, ActAllocatesNothing) {
   Policy policy(random_actor(kPaperSizes, kPaperActivations, 11));
   std::vector<float> scan(360, 2.f);

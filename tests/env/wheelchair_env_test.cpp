@@ -127,6 +127,42 @@ TEST(WheelchairEnv, OutputFilterLowPassesTheCommandsAndRestartsEachEpisode) {
                InputError);
 }
 
+TEST(WheelchairEnv, ArbitrationBlendsTheActorWithTheUserByTheNearestRange) {
+  // The chair starts 1.5 m from the side walls (the nearest LiDAR return, no noise).
+  const std::string base =
+      "env:\n  world: " + write_wall_world() + "\n  lidar: {noise_sigma: 0}\n  arbitration: ";
+  Vec go(2);
+  go << 1.f, 1.f;  // V = 1, Omega = 1
+  {
+    WheelchairEnv e(config_from(base + "{full_range: 1, free_range: 2}\n"));
+    e.reset(1);
+    e.step(go);  // w = (2 - 1.5) / (2 - 1) = 0.5
+    EXPECT_NEAR(e.info().v_cmd, 0.5 * 1 + 0.5 * e.info().v_user, 1e-3);
+    EXPECT_NEAR(e.info().omega_cmd, 0.5 * 1 + 0.5 * e.info().omega_user, 1e-3);
+  }
+  {
+    WheelchairEnv e(config_from(base + "{full_range: 0.5, free_range: 1.2}\n"));
+    e.reset(1);
+    e.step(go);  // nothing within 1.2 m: the user's command exactly
+    EXPECT_DOUBLE_EQ(e.info().v_cmd, e.info().v_user);
+    EXPECT_DOUBLE_EQ(e.info().omega_cmd, e.info().omega_user);
+  }
+  {
+    WheelchairEnv e(config_from(base + "{free_range: 0}\n"));  // off
+    e.reset(1);
+    e.step(go);
+    EXPECT_DOUBLE_EQ(e.info().v_cmd, 1.0);
+  }
+  try {
+    config_from(base + "{full_range: 2, free_range: 1.5}\n");
+    ADD_FAILURE() << "full_range above free_range was accepted";
+  } catch (const InputError& err) {
+    EXPECT_NE(std::string(err.what()).find("env.arbitration.full_range"), std::string::npos)
+        << err.what();
+  }
+  EXPECT_THROW(config_from(base + "{free_range: 1.5, far: 3}\n"), InputError);
+}
+
 TEST(WheelchairEnv, ResidualActionsCorrectTheUsersCommand) {
   auto cfg = config_from("env:\n  world: " + maze() + "\n  action_mode: residual\n");
   WheelchairEnv e(cfg);

@@ -250,6 +250,18 @@ TEST(TrainCli, ExportCarriesTheOutputFilter) {
   fs::remove_all(out);
 }
 
+TEST(TrainCli, ExportCarriesTheArbitration) {
+  const fs::path out = test::fresh_dir("train_arbitration");
+  ASSERT_EQ(run_cdds("train --config configs/smoke.yaml --set env.arbitration.free_range=1.4 "
+                     "--set train.total_episodes=2 --out " + out.string())
+                .exit_code,
+            0);
+  const deploy::PolicyMeta m = deploy::load_actor((out / "actor.h5").string()).meta;
+  EXPECT_DOUBLE_EQ(m.arbitration_free_range, 1.4);
+  EXPECT_DOUBLE_EQ(m.arbitration_full_range, 0.8);  // the default
+  fs::remove_all(out);
+}
+
 // (env_steps, best) of every eval.csv row, in order.
 std::vector<std::pair<long, std::string>> best_column(const fs::path& eval_csv) {
   std::stringstream in(test::slurp(eval_csv));

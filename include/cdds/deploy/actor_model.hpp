@@ -41,6 +41,11 @@ struct PolicyMeta {
   // Output low-pass filter: y_k = alpha * y_{k-1} + (1 - alpha) * x_k on (V_ref, Omega_ref),
   // in [0, 1); default 0 = off.
   double output_filter_alpha = 0.0;
+  // Authority arbitration (observation.hpp): the actor's share of the command falls from 1 at a
+  // nearest LiDAR range of arbitration_full_range to 0 at arbitration_free_range (m), beyond
+  // which the user's command passes through. 0 <= full < free; default free = 0 = off.
+  double arbitration_full_range = 0.0;
+  double arbitration_free_range = 0.0;
   std::string config_hash;         // hash of the resolved training config; default ""
   std::string git_revision;        // cdds revision that trained the actor; default ""
 };

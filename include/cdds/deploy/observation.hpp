@@ -22,6 +22,14 @@
 //     Omega_ref = clip(Omega_user + 2 omega_max * a2, -omega_max, omega_max)
 //   Both reach every command in [0, v_max] x [-omega_max, omega_max] whatever the user asks.
 // A non-finite actor output (NaN inputs) maps to a stop (0, 0).
+//
+// Authority arbitration (shared control; off unless free_range > 0), applied last, after the
+// output low-pass filter: with r the nearest range of the clipped scan (m, the minimum over the
+// bins) the actor's share of the command is
+//   w = 1 for r <= full_range, 0 for r >= free_range, (free_range - r) / (free_range -
+//   full_range) between,
+//   V_ref = w V_actor + (1 - w) V_user,  Omega_ref = w Omega_actor + (1 - w) Omega_user,
+// so that with nothing ahead within free_range the joystick passes through unchanged.
 #pragma once
 
 #include <algorithm>
@@ -104,6 +112,25 @@ inline void map_action(ActionMode mode, float a1, float a2, double v_user, doubl
   } else {
     map_action(a1, a2, v_max, omega_max, v_ref, omega_ref);
   }
+}
+
+// The nearest range (m) of binned minima, each clipped to [range_min, range_max] (a NaN bin
+// reads range_max, as in fill_observation): the r of the authority arbitration.
+inline float nearest_range(const float* bins_m, int bins, float range_min, float range_max) {
+  float r = range_max;
+  for (int g = 0; g < bins; ++g) {
+    if (std::isnan(bins_m[g])) continue;
+    r = std::min(r, std::max(bins_m[g], range_min));
+  }
+  return r;
+}
+
+// The actor's share w in [0, 1] of the command (see "Authority arbitration" above) at nearest
+// range r (m). free_range <= 0 turns the arbitration off (w = 1); a NaN range gives w = 1.
+inline double actor_authority(double r, double full_range, double free_range) {
+  if (!(free_range > 0) || !(r > full_range)) return 1.0;
+  if (r >= free_range) return 0.0;
+  return (free_range - r) / (free_range - full_range);
 }
 
 }  // namespace cdds::deploy

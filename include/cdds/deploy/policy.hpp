@@ -58,7 +58,7 @@ class Policy {
   std::vector<Eigen::VectorXf> hidden_;  // per layer output scratch (out_i)
   std::vector<float> bins_;              // binned scan scratch (lidar_bins, m)
   bool has_previous_ = false;            // output filter initialised
-  Command previous_;                     // last filtered command
+  Command previous_;                     // last filtered actor command (before arbitration)
 };
 
 }  // namespace cdds::deploy

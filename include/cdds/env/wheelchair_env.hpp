@@ -41,10 +41,18 @@ struct WheelchairEnvConfig {
   // user's command, a = 0 follows the joystick); cdds/deploy/observation.hpp has both mappings,
   // and export records the mode in meta/action_mapping.
   deploy::ActionMode action_mode = deploy::ActionMode::kAbsolute;
+  // `arbitration: {full_range, free_range}` (m): the actor's share of the command falls from 1
+  // at a nearest LiDAR range of full_range to 0 at free_range, beyond which the user's command
+  // passes through (deploy/observation.hpp, "Authority arbitration"; applied after the output
+  // filter, exported as meta/arbitration_*). 0 <= full_range < free_range. Without the section
+  // it is off (both 0); with it, full_range defaults to 0.8 m and free_range to 1.5 m (the
+  // evaluation's "no obstacle within" distance); free_range 0 turns it off.
+  double arbitration_full_range = 0.0;
+  double arbitration_free_range = 0.0;
 };
 
 // Reads the `env:` section of a training config:
-//   {world, world_overrides | worlds, max_steps, output_filter, action_mode, chair, lidar,
+//   {world, world_overrides | worlds, max_steps, output_filter, action_mode, arbitration, chair, lidar,
 //    observation: {bins}, reward, user}
 // with `worlds` a list of {file, weight, overrides}: each episode draws one world with
 // probability weight / sum of weights (from the reset seed, so runs stay reproducible).
@@ -103,7 +111,7 @@ class WheelchairEnv : public Env {
   SimulatedUser user_;
   StepInfo info_;
   double v_user_ = 0, omega_user_ = 0;  // the user's command for the coming step
-  double v_prev_ = 0, omega_prev_ = 0;  // the last (filtered) command, for output_filter
+  double v_prev_ = 0, omega_prev_ = 0;  // the last filtered actor command, for output_filter
   int steps_ = 0;
 };
 
