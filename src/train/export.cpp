@@ -49,8 +49,20 @@ deploy::ActorModel make_actor_model(const nn::Mlp& actor, const RunConfig& confi
 
 namespace cdds::train {
 
+namespace {
+
+void apply(const DeployOverrides& o, deploy::PolicyMeta* m) {
+  if (o.output_filter) m->output_filter_alpha = *o.output_filter;
+  if (o.arbitration) {
+    m->arbitration_full_range = o.arbitration->first;
+    m->arbitration_free_range = o.arbitration->second;
+  }
+}
+
+}  // namespace
+
 void export_run(const std::string& run_dir, const std::string& out, const std::string& which,
-                const std::string& git_revision) {
+                const std::string& git_revision, const DeployOverrides& overrides) {
   namespace fs = std::filesystem;
   const fs::path dir(run_dir);
   if (!fs::exists(dir / "config.yaml"))
@@ -60,7 +72,9 @@ void export_run(const std::string& run_dir, const std::string& out, const std::s
     if (!fs::exists(best))
       throw InputError("--run " + run_dir + ": no best_actor.h5 yet (it is written at the first "
                        "evaluation); use --which latest");
-    deploy::save_actor(out, deploy::load_actor(best.string()));
+    deploy::ActorModel model = deploy::load_actor(best.string());
+    apply(overrides, &model.meta);
+    deploy::save_actor(out, model);
     return;
   }
   if (which != "latest") throw InputError("--which: must be best or latest, got \"" + which + "\"");
@@ -77,6 +91,7 @@ void export_run(const std::string& run_dir, const std::string& out, const std::s
   });
   deploy::ActorModel model = make_actor_model(td3.actor(), cfg, git_revision);
   model.meta.config_hash = header.config_hash;
+  apply(overrides, &model.meta);
   deploy::save_actor(out, model);
 }
 

@@ -1,6 +1,7 @@
 // Turns the training-side actor into the deployment format (cdds/deploy/actor_model.hpp).
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "cdds/deploy/actor_model.hpp"
@@ -19,10 +20,20 @@ deploy::ActorModel make_actor_model(const nn::Mlp& actor, const RunConfig& confi
 
 namespace cdds::train {
 
+// Deployment-side settings `cdds export` may set in place of the training config's: the actor
+// runs exactly as trained, only the post-processing of its commands changes (docs/formats.md).
+struct DeployOverrides {
+  std::optional<double> output_filter;  // meta/output_filter_alpha in [0, 1); default: as trained
+  // meta/arbitration_{full,free}_range (m), 0 <= full < free, or {0, 0} = off; default: as trained
+  std::optional<std::pair<double, double>> arbitration;
+};
+
 // `cdds export`: writes the actor of the run in `run_dir` to `out` in the deployment format.
 // which = "latest": the actor of the run's checkpoint.h5 (the end of the run, or where it was
 // interrupted); "best": the run's best_actor.h5 (best periodic evaluation return), re-validated.
+// `overrides` then replace the filter and the arbitration; the result is validated before it is
+// written (InputError naming the item).
 void export_run(const std::string& run_dir, const std::string& out, const std::string& which,
-                const std::string& git_revision);
+                const std::string& git_revision, const DeployOverrides& overrides = {});
 
 }  // namespace cdds::train
