@@ -2,7 +2,6 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -14,28 +13,46 @@ namespace cdds::cli {
 
 namespace {
 
-std::string format_number(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
+// A whole-string number, or nullopt.
+std::optional<double> parse_number(const std::string& text) {
+  try {
+    size_t n = 0;
+    const double v = std::stod(text, &n);
+    if (n == text.size() && std::isfinite(v)) return v;
+  } catch (const std::logic_error&) {
+  }
+  return std::nullopt;
+}
+
+// "A:B" as two numbers, or nullopt.
+std::optional<std::pair<double, double>> parse_pair(const std::string& text) {
+  const size_t colon = text.find(':');
+  if (colon == std::string::npos) return std::nullopt;
+  const auto a = parse_number(text.substr(0, colon)), b = parse_number(text.substr(colon + 1));
+  if (!a || !b) return std::nullopt;
+  return std::make_pair(*a, *b);
+}
+
+// "ALPHA" or "ALPHA:FADE" with 0 <= ALPHA < 1 and FADE >= 0 (m).
+std::pair<double, double> parse_output_filter(const std::string& text) {
+  std::optional<std::pair<double, double>> p = parse_pair(text);
+  if (!p && text.find(':') == std::string::npos) {
+    if (const auto a = parse_number(text)) p = std::make_pair(*a, 0.0);
+  }
+  if (!p || !(p->first >= 0 && p->first < 1 && p->second >= 0))
+    throw InputError("--output-filter: expected ALPHA or ALPHA:FADE_RANGE with 0 <= ALPHA < 1 and "
+                     "FADE_RANGE >= 0 m; got \"" + text + "\"");
+  return *p;
 }
 
 // "FULL:FREE" in metres with 0 <= FULL < FREE, or "off".
 std::pair<double, double> parse_arbitration(const std::string& text) {
   if (text == "off") return {0.0, 0.0};
-  const std::string what = "--arbitration: expected FULL:FREE in m with 0 <= FULL < FREE, or off; got \"" + text + "\"";
-  const size_t colon = text.find(':');
-  if (colon == std::string::npos) throw InputError(what);
-  try {
-    size_t n1 = 0, n2 = 0;
-    const std::string a = text.substr(0, colon), b = text.substr(colon + 1);
-    const double full = std::stod(a, &n1), free = std::stod(b, &n2);
-    if (n1 != a.size() || n2 != b.size() || !(full >= 0 && full < free && std::isfinite(free)))
-      throw InputError(what);
-    return {full, free};
-  } catch (const std::logic_error&) {
-    throw InputError(what);
-  }
+  const auto p = parse_pair(text);
+  if (!p || !(p->first >= 0 && p->first < p->second))
+    throw InputError("--arbitration: expected FULL:FREE in m with 0 <= FULL < FREE, or off; got \"" +
+                     text + "\"");
+  return *p;
 }
 
 }  // namespace
@@ -43,8 +60,7 @@ std::pair<double, double> parse_arbitration(const std::string& text) {
 void register_export(CLI::App& app) {
   struct Options {
     std::string run, out, which = "best";
-    std::optional<double> output_filter;
-    std::string arbitration;
+    std::string output_filter, arbitration;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("export", "Export a run's actor for deployment (actor.h5)");
@@ -53,19 +69,15 @@ void register_export(CLI::App& app) {
   cmd->add_option("--which", opt->which, "best (best evaluation return) or latest (checkpoint)")
       ->capture_default_str();
   cmd->add_option("--output-filter", opt->output_filter,
-                  "Output low-pass alpha in [0, 1) for the exported actor, instead of the "
-                  "training's env.output_filter (0 = off)");
+                  "ALPHA[:FADE_RANGE]: the output low-pass filter of the exported actor (alpha in "
+                  "[0, 1), 0 = off; fading out below FADE_RANGE m), instead of the training's "
+                  "env.output_filter and env.output_filter_fade_range");
   cmd->add_option("--arbitration", opt->arbitration,
                   "FULL:FREE (m) or off: the authority arbitration of the exported actor, instead "
                   "of the training's env.arbitration");
   cmd->callback([opt] {
     train::DeployOverrides o;
-    if (opt->output_filter) {
-      const double a = *opt->output_filter;
-      if (!(a >= 0 && a < 1))
-        throw InputError("--output-filter: must be in [0, 1), got " + format_number(a));
-      o.output_filter = a;
-    }
+    if (!opt->output_filter.empty()) o.output_filter = parse_output_filter(opt->output_filter);
     if (!opt->arbitration.empty()) o.arbitration = parse_arbitration(opt->arbitration);
     train::export_run(opt->run, opt->out, opt->which, CDDS_GIT_REVISION, o);
     std::printf("wrote %s (%s actor of %s)\n", opt->out.c_str(), opt->which.c_str(), opt->run.c_str());

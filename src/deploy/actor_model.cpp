@@ -92,6 +92,10 @@ void validate_meta(const PolicyMeta& m, const std::string& source) {
     bad(source, "meta/output_filter_alpha",
         "must be in [0, 1) (0 = off), got " + number(m.output_filter_alpha));
   }
+  if (!(m.output_filter_fade_range >= 0 && std::isfinite(m.output_filter_fade_range))) {
+    bad(source, "meta/output_filter_fade_range",
+        "must be finite and >= 0 m (0 = no fade), got " + number(m.output_filter_fade_range));
+  }
   if (!(m.arbitration_free_range >= 0 && std::isfinite(m.arbitration_free_range))) {
     bad(source, "meta/arbitration_free_range",
         "must be finite and >= 0 m (0 = off), got " + number(m.arbitration_free_range));
@@ -218,6 +222,7 @@ void save_actor(const std::string& path, const ActorModel& model) {
   f.write("meta/omega_max", &m.omega_max, {});
   f.write("meta/control_period", &m.control_period, {});
   f.write("meta/output_filter_alpha", &m.output_filter_alpha, {});
+  f.write("meta/output_filter_fade_range", &m.output_filter_fade_range, {});
   f.write("meta/arbitration_full_range", &m.arbitration_full_range, {});
   f.write("meta/arbitration_free_range", &m.arbitration_free_range, {});
   f.write_string("meta/config_hash", m.config_hash);
@@ -301,6 +306,9 @@ ActorModel load_actor(const std::string& path) {
   if (f.has("meta/control_period")) m.control_period = f.read_double("meta/control_period");
   if (f.has("meta/output_filter_alpha")) {
     m.output_filter_alpha = f.read_double("meta/output_filter_alpha");
+  }
+  if (f.has("meta/output_filter_fade_range")) {
+    m.output_filter_fade_range = f.read_double("meta/output_filter_fade_range");
   }
   if (f.has("meta/arbitration_free_range")) {
     m.arbitration_free_range = f.read_double("meta/arbitration_free_range");

@@ -66,17 +66,16 @@ Command Policy::finish(const float* bins, double v_user, double omega_user, doub
   Command c;
   map_action(m.action_mode, a[0], a[1], v_user, omega_user, m.v_max, m.omega_max, &c.v_ref,
              &c.omega_ref);
-  const double alpha = m.output_filter_alpha;
+  const double r = nearest_range(bins, m.lidar_bins, static_cast<float>(m.lidar_range_min),
+                                 static_cast<float>(m.lidar_range_max));
+  const double alpha = filter_coefficient(m.output_filter_alpha, r, m.output_filter_fade_range);
   if (alpha > 0 && has_previous_) {
     c.v_ref = alpha * previous_.v_ref + (1 - alpha) * c.v_ref;
     c.omega_ref = alpha * previous_.omega_ref + (1 - alpha) * c.omega_ref;
   }
   previous_ = c;
   has_previous_ = true;
-  const double w = actor_authority(
-      nearest_range(bins, m.lidar_bins, static_cast<float>(m.lidar_range_min),
-                    static_cast<float>(m.lidar_range_max)),
-      m.arbitration_full_range, m.arbitration_free_range);
+  const double w = actor_authority(r, m.arbitration_full_range, m.arbitration_free_range);
   if (w < 1) {
     c.v_ref = w * c.v_ref + (1 - w) * v_user;
     c.omega_ref = w * c.omega_ref + (1 - w) * omega_user;

@@ -56,6 +56,8 @@ WheelchairEnvConfig parse_wheelchair_env(io::MapReader& env, const std::string& 
   }
   c.max_steps = env.get_in<int>("max_steps", c.max_steps, 1, 100000000);
   c.output_filter = env.get_in<double>("output_filter", c.output_filter, 0.0, 0.99);
+  c.output_filter_fade_range =
+      env.get_in<double>("output_filter_fade_range", c.output_filter_fade_range, 0.0, 1000.0);
   const std::string mode = env.get_choice("action_mode", "absolute", {"absolute", "residual"});
   c.action_mode =
       mode == "residual" ? deploy::ActionMode::kResidual : deploy::ActionMode::kAbsolute;
@@ -142,6 +144,15 @@ Vec WheelchairEnv::observation() const {
   return obs;
 }
 
+double WheelchairEnv::nearest_range() const {
+  const sim::LidarSpec& l = *config_->lidar;
+  float r = static_cast<float>(l.range_max);  // the minimum of the clipped scan, as its bins'
+  for (const float x : sim_->scan()) {
+    if (!std::isnan(x)) r = std::min(r, std::max(x, static_cast<float>(l.range_min)));
+  }
+  return r;
+}
+
 Vec WheelchairEnv::reset(uint64_t seed) {
   const std::vector<WorldChoice>& worlds = config_->worlds;
   world_index_ = 0;
@@ -178,7 +189,11 @@ StepResult WheelchairEnv::step(const Vec& action) {
   const float a2 = static_cast<float>(action.size() > 1 ? action[1] : 0.0);
   deploy::map_action(config_->action_mode, a1, a2, v_user_, omega_user_, c.v_max, c.omega_max,
                      &v_cmd, &omega_cmd);
-  const double alpha = config_->output_filter;
+  const bool needs_range =
+      config_->output_filter_fade_range > 0 || config_->arbitration_free_range > 0;
+  const double range = needs_range ? nearest_range() : 0.0;
+  const double alpha =
+      deploy::filter_coefficient(config_->output_filter, range, config_->output_filter_fade_range);
   if (alpha > 0 && steps_ > 0) {  // as deploy::Policy: the first command passes through
     v_cmd = alpha * v_prev_ + (1 - alpha) * v_cmd;
     omega_cmd = alpha * omega_prev_ + (1 - alpha) * omega_cmd;
@@ -186,13 +201,7 @@ StepResult WheelchairEnv::step(const Vec& action) {
   v_prev_ = v_cmd;
   omega_prev_ = omega_cmd;
   if (config_->arbitration_free_range > 0) {
-    const sim::LidarSpec& l = *config_->lidar;
-    const std::vector<float>& scan = sim_->scan();
-    float r = static_cast<float>(l.range_max);  // the minimum of the clipped scan, as its bins'
-    for (const float x : scan) {
-      if (!std::isnan(x)) r = std::min(r, std::max(x, static_cast<float>(l.range_min)));
-    }
-    const double w = deploy::actor_authority(r, config_->arbitration_full_range,
+    const double w = deploy::actor_authority(range, config_->arbitration_full_range,
                                              config_->arbitration_free_range);
     v_cmd = w * v_cmd + (1 - w) * v_user_;
     omega_cmd = w * omega_cmd + (1 - w) * omega_user_;

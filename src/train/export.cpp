@@ -31,6 +31,7 @@ deploy::ActorModel make_actor_model(const nn::Mlp& actor, const RunConfig& confi
   meta.omega_max = wc.chair->omega_max;
   meta.control_period = wc.chair->control_period;
   meta.output_filter_alpha = wc.output_filter;
+  meta.output_filter_fade_range = wc.output_filter_fade_range;
   meta.arbitration_full_range = wc.arbitration_full_range;
   meta.arbitration_free_range = wc.arbitration_free_range;
   meta.action_mode = wc.action_mode;
@@ -52,7 +53,10 @@ namespace cdds::train {
 namespace {
 
 void apply(const DeployOverrides& o, deploy::PolicyMeta* m) {
-  if (o.output_filter) m->output_filter_alpha = *o.output_filter;
+  if (o.output_filter) {
+    m->output_filter_alpha = o.output_filter->first;
+    m->output_filter_fade_range = o.output_filter->second;
+  }
   if (o.arbitration) {
     m->arbitration_full_range = o.arbitration->first;
     m->arbitration_free_range = o.arbitration->second;

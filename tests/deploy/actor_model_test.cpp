@@ -298,6 +298,9 @@ TEST_F(ActorModelTest, InMemoryValidation) {
   m.meta.arbitration_free_range = -1;
   EXPECT_THROW(validate_actor(m, "m"), InputError);
   m = model_;
+  m.meta.output_filter_fade_range = -0.5;
+  EXPECT_THROW(validate_actor(m, "m"), InputError);
+  m = model_;
   m.b.pop_back();
   EXPECT_THROW(validate_actor(m, "m"), InputError);
   EXPECT_THROW(make_zero_actor({25, 2}, {"relu", "tanh"}, meta_), InputError);

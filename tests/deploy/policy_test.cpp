@@ -231,6 +231,23 @@ TEST(Policy, ArbitrationComesAfterTheOutputFilter) {
   EXPECT_NEAR(c.v_ref, 0.75, 1e-6);
 }
 
+TEST(Policy, OutputFilterFadesOutCloseToObstacles) {
+  PolicyMeta meta;
+  meta.output_filter_alpha = 0.8;
+  meta.output_filter_fade_range = 1.0;
+  Policy policy(probe_actor(0, meta));  // raw V = (v_user + 1) / 2
+  std::vector<float> bins(21, 6.f);
+  policy.act_bins(bins.data(), 1.0, 0, 0, 0);                // V = 1 passes through
+  Command c = policy.act_bins(bins.data(), -1.0, 0, 0, 0);  // room: alpha = 0.8
+  EXPECT_NEAR(c.v_ref, 0.8, 1e-6);
+  bins[4] = 0.25f;  // a quarter of the fade range: alpha = 0.2
+  c = policy.act_bins(bins.data(), -1.0, 0, 0, 0);
+  EXPECT_NEAR(c.v_ref, 0.2 * 0.8, 1e-6);
+  EXPECT_DOUBLE_EQ(filter_coefficient(0.8, 2.0, 1.0), 0.8);
+  EXPECT_DOUBLE_EQ(filter_coefficient(0.8, 0.5, 0.0), 0.8);  // no fade range: constant
+  EXPECT_DOUBLE_EQ(filter_coefficient(0.8, std::nan(""), 1.0), 0.0);
+}
+
 TEST(Policy, ActAllocatesNothing) {
   Policy policy(random_actor(kPaperSizes, kPaperActivations, 11));
   std::vector<float> scan(360, 2.f);

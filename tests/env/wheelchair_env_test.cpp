@@ -127,6 +127,24 @@ TEST(WheelchairEnv, OutputFilterLowPassesTheCommandsAndRestartsEachEpisode) {
                InputError);
 }
 
+TEST(WheelchairEnv, OutputFilterFadesOutBelowItsFadeRange) {
+  // The nearest return is 1.5 m away (the side walls, no noise): alpha = 0.8 * 1.5 / 3 = 0.4.
+  auto cfg = config_from("env:\n  world: " + write_wall_world() +
+                         "\n  lidar: {noise_sigma: 0}\n  output_filter: 0.8\n"
+                         "  output_filter_fade_range: 3\n");
+  WheelchairEnv e(cfg);
+  e.reset(1);
+  Vec go(2), stop(2);
+  go << 1.f, 1.f;
+  stop << -1.f, 0.f;
+  e.step(go);
+  e.step(stop);
+  EXPECT_NEAR(e.info().v_cmd, 0.4, 1e-3);
+  EXPECT_THROW(config_from("env:\n  world: " + write_wall_world() +
+                           "\n  output_filter_fade_range: -1\n"),
+               InputError);
+}
+
 TEST(WheelchairEnv, ArbitrationBlendsTheActorWithTheUserByTheNearestRange) {
   // The chair starts 1.5 m from the side walls (the nearest LiDAR return, no noise).
   const std::string base =

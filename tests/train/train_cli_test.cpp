@@ -262,18 +262,20 @@ TEST(TrainCli, ExportCarriesTheArbitration) {
   // Export may set the filter and the arbitration of the deployed actor instead.
   const fs::path a = out / "a.h5", b = out / "b.h5", c = out / "c.h5";
   auto r = run_cdds("export --run " + out.string() + " --which latest --out " + a.string() +
-                    " --arbitration off --output-filter 0.25");
+                    " --arbitration off --output-filter 0.25:0.6");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   deploy::ActorModel exported = deploy::load_actor(a.string());
   EXPECT_DOUBLE_EQ(exported.meta.arbitration_free_range, 0.0);
   EXPECT_DOUBLE_EQ(exported.meta.output_filter_alpha, 0.25);
+  EXPECT_DOUBLE_EQ(exported.meta.output_filter_fade_range, 0.6);
   r = run_cdds("export --run " + out.string() + " --out " + b.string() + " --arbitration 0.5:1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   exported = deploy::load_actor(b.string());
   EXPECT_DOUBLE_EQ(exported.meta.arbitration_full_range, 0.5);
   EXPECT_DOUBLE_EQ(exported.meta.arbitration_free_range, 1.0);
   EXPECT_DOUBLE_EQ(exported.meta.output_filter_alpha, 0.0);  // as trained
-  for (const char* bad : {"--arbitration 1:0.5", "--arbitration 1", "--output-filter 1"}) {
+  for (const char* bad : {"--arbitration 1:0.5", "--arbitration 1", "--output-filter 1",
+                          "--output-filter 0.5:-1", "--output-filter 0.5:x"}) {
     r = run_cdds("export --run " + out.string() + " --out " + c.string() + " " + bad);
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.output;
     EXPECT_NE(r.output.find(std::string(bad).substr(0, std::string(bad).find(' '))),

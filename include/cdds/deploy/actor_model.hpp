@@ -41,6 +41,9 @@ struct PolicyMeta {
   // Output low-pass filter: y_k = alpha * y_{k-1} + (1 - alpha) * x_k on (V_ref, Omega_ref),
   // in [0, 1); default 0 = off.
   double output_filter_alpha = 0.0;
+  // The filter fades out linearly below this nearest LiDAR range (m): alpha * min(1, r / fade);
+  // >= 0; default 0 = alpha at every range.
+  double output_filter_fade_range = 0.0;
   // Authority arbitration (observation.hpp): the actor's share of the command falls from 1 at a
   // nearest LiDAR range of arbitration_full_range to 0 at arbitration_free_range (m), beyond
   // which the user's command passes through. 0 <= full < free; default free = 0 = off.

@@ -23,6 +23,11 @@
 //   Both reach every command in [0, v_max] x [-omega_max, omega_max] whatever the user asks.
 // A non-finite actor output (NaN inputs) maps to a stop (0, 0).
 //
+// Output low-pass filter (off unless alpha > 0): y_k = a_k y_{k-1} + (1 - a_k) x_k on both
+// commands, the first of an episode passing through, with a_k = alpha, or with a fade range
+// F > 0, a_k = alpha * min(1, r / F) for r the nearest range below: the filter smooths where
+// there is room and lets the commands through at once close to obstacles.
+//
 // Authority arbitration (shared control; off unless free_range > 0), applied last, after the
 // output low-pass filter: with r the nearest range of the clipped scan (m, the minimum over the
 // bins) the actor's share of the command is
@@ -123,6 +128,14 @@ inline float nearest_range(const float* bins_m, int bins, float range_min, float
     r = std::min(r, std::max(bins_m[g], range_min));
   }
   return r;
+}
+
+// The output filter's coefficient a_k (see "Output low-pass filter" above) at nearest range r
+// (m). fade_range <= 0: alpha at every range; a NaN range gives 0.
+inline double filter_coefficient(double alpha, double r, double fade_range) {
+  if (!(fade_range > 0) || r >= fade_range) return alpha;
+  if (!(r > 0)) return 0.0;
+  return alpha * r / fade_range;
 }
 
 // The actor's share w in [0, 1] of the command (see "Authority arbitration" above) at nearest

@@ -37,6 +37,9 @@ struct WheelchairEnvConfig {
   // y_k = alpha y_{k-1} + (1 - alpha) x_k (the first step of an episode passes through); the
   // same filter as cdds_policy's output_filter_alpha, which export sets from it. 0 = off (default).
   double output_filter = 0.0;
+  // `output_filter_fade_range` (m): below this nearest LiDAR range the filter fades out linearly,
+  // alpha * min(1, r / fade) (deploy/observation.hpp); >= 0; default 0 = alpha everywhere.
+  double output_filter_fade_range = 0.0;
   // `action_mode`: "absolute" (paper Eq. 4, default) or "residual" (the action corrects the
   // user's command, a = 0 follows the joystick); cdds/deploy/observation.hpp has both mappings,
   // and export records the mode in meta/action_mapping.
@@ -52,7 +55,8 @@ struct WheelchairEnvConfig {
 };
 
 // Reads the `env:` section of a training config:
-//   {world, world_overrides | worlds, max_steps, output_filter, action_mode, arbitration, chair, lidar,
+//   {world, world_overrides | worlds, max_steps, output_filter, output_filter_fade_range,
+//    action_mode, arbitration, chair, lidar,
 //    observation: {bins}, reward, user}
 // with `worlds` a list of {file, weight, overrides}: each episode draws one world with
 // probability weight / sum of weights (from the reset seed, so runs stay reproducible).
@@ -102,6 +106,8 @@ class WheelchairEnv : public Env {
   Vec observation() const;
   // Writes the observation into out[0..obs_dim).
   void observation(float* out) const;
+  // The nearest range (m) of the current scan, clipped as the observation's bins.
+  double nearest_range() const;
 
  private:
   std::shared_ptr<const WheelchairEnvConfig> config_;

@@ -23,7 +23,9 @@ namespace cdds::train {
 // Deployment-side settings `cdds export` may set in place of the training config's: the actor
 // runs exactly as trained, only the post-processing of its commands changes (docs/formats.md).
 struct DeployOverrides {
-  std::optional<double> output_filter;  // meta/output_filter_alpha in [0, 1); default: as trained
+  // meta/output_filter_alpha in [0, 1) and meta/output_filter_fade_range (m, >= 0); default: as
+  // trained
+  std::optional<std::pair<double, double>> output_filter;
   // meta/arbitration_{full,free}_range (m), 0 <= full < free, or {0, 0} = off; default: as trained
   std::optional<std::pair<double, double>> arbitration;
 };
