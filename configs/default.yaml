@@ -8,7 +8,10 @@
 #   beta/theta, epsilon 0.15, K_c 10 spread over the last 10 steps) plus a jerk penalty
 #   (k_jerk 0.02, Eq. 9 per step);
 # - gamma 0.97; small networks, one update per environment step at lr 3e-4, 600k steps (about
-#   7 min on one thread), exploration noise 0.3 -> 0.02 over the first half of the run.
+#   7 min on one thread), exploration noise 0.3 -> 0.02 over the first half of the run;
+# - deployed (not trained) with a low-pass filter on the commands that fades out near obstacles
+#   and a proximity arbitration that hands the joystick through with nothing within 1.5 m
+#   (docs/training.md, "Fourth pass": trained with either, the policies came out jerkier).
 seed: 1
 env:
   worlds:
@@ -42,3 +45,7 @@ train:
   threads: 1
 evaluation: {every: 25, episodes: 10, final_episodes: 20}
 checkpoint: {every: 50}
+deploy:
+  output_filter: 0.8             # alpha of the commands' low-pass filter
+  output_filter_fade_range: 1.0  # m: the filter fades out below this nearest LiDAR range
+  arbitration: {full_range: 0.8, free_range: 1.5}   # m: the actor's share 1 -> 0 between them

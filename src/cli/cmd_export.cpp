@@ -76,8 +76,12 @@ void register_export(CLI::App& app) {
                   "FULL:FREE (m) or off: the authority arbitration of the exported actor, instead "
                   "of the training's env.arbitration");
   cmd->callback([opt] {
-    train::DeployOverrides o;
-    if (!opt->output_filter.empty()) o.output_filter = parse_output_filter(opt->output_filter);
+    train::DeployConfig o;
+    if (!opt->output_filter.empty()) {
+      const std::pair<double, double> f = parse_output_filter(opt->output_filter);
+      o.output_filter = f.first;
+      o.output_filter_fade_range = f.second;
+    }
     if (!opt->arbitration.empty()) o.arbitration = parse_arbitration(opt->arbitration);
     train::export_run(opt->run, opt->out, opt->which, CDDS_GIT_REVISION, o);
     std::printf("wrote %s (%s actor of %s)\n", opt->out.c_str(), opt->which.c_str(), opt->run.c_str());

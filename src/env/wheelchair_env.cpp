@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <tuple>
 
 #include "cdds/core/error.hpp"
 #include "cdds/core/rng.hpp"
@@ -20,6 +21,15 @@ std::string resolve(const std::string& path, const std::string& base_dir) {
 }
 
 }  // namespace
+
+std::pair<double, double> parse_arbitration(io::MapReader& r) {
+  const double free_range = r.get_in<double>("free_range", 1.5, 0.0, 1000.0);
+  const double full_range = r.get_in<double>("full_range", 0.8, 0.0, 1000.0);
+  r.finish();
+  if (free_range == 0) return {0.0, 0.0};  // off
+  if (!(full_range < free_range)) r.fail("full_range", "must be below free_range");
+  return {full_range, free_range};
+}
 
 WheelchairEnvConfig parse_wheelchair_env(io::MapReader& env, const std::string& base_dir) {
   WheelchairEnvConfig c;
@@ -63,12 +73,7 @@ WheelchairEnvConfig parse_wheelchair_env(io::MapReader& env, const std::string& 
       mode == "residual" ? deploy::ActionMode::kResidual : deploy::ActionMode::kAbsolute;
   if (env.has("arbitration")) {
     io::MapReader r = env.map("arbitration");
-    c.arbitration_free_range = r.get_in<double>("free_range", 1.5, 0.0, 1000.0);
-    c.arbitration_full_range = r.get_in<double>("full_range", 0.8, 0.0, 1000.0);
-    if (c.arbitration_free_range > 0 && !(c.arbitration_full_range < c.arbitration_free_range))
-      r.fail("full_range", "must be below free_range");
-    if (c.arbitration_free_range == 0) c.arbitration_full_range = 0;  // off
-    r.finish();
+    std::tie(c.arbitration_full_range, c.arbitration_free_range) = parse_arbitration(r);
   }
   {
     io::MapReader r = env.map("chair");

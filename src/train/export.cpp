@@ -5,6 +5,19 @@
 
 namespace cdds::train {
 
+namespace {
+
+void apply(const DeployConfig& o, deploy::PolicyMeta* m) {
+  if (o.output_filter) m->output_filter_alpha = *o.output_filter;
+  if (o.output_filter_fade_range) m->output_filter_fade_range = *o.output_filter_fade_range;
+  if (o.arbitration) {
+    m->arbitration_full_range = o.arbitration->first;
+    m->arbitration_free_range = o.arbitration->second;
+  }
+}
+
+}  // namespace
+
 deploy::ActorModel make_actor_model(const nn::Mlp& actor, const RunConfig& config,
                                     const std::string& git_revision) {
   if (config.env_type != EnvType::kWheelchair || !config.wheelchair)
@@ -35,6 +48,7 @@ deploy::ActorModel make_actor_model(const nn::Mlp& actor, const RunConfig& confi
   meta.arbitration_full_range = wc.arbitration_full_range;
   meta.arbitration_free_range = wc.arbitration_free_range;
   meta.action_mode = wc.action_mode;
+  apply(config.deploy, &meta);
   meta.config_hash = config.hash;
   meta.git_revision = git_revision;
   deploy::validate_actor(m, "exported actor");
@@ -50,23 +64,9 @@ deploy::ActorModel make_actor_model(const nn::Mlp& actor, const RunConfig& confi
 
 namespace cdds::train {
 
-namespace {
-
-void apply(const DeployOverrides& o, deploy::PolicyMeta* m) {
-  if (o.output_filter) {
-    m->output_filter_alpha = o.output_filter->first;
-    m->output_filter_fade_range = o.output_filter->second;
-  }
-  if (o.arbitration) {
-    m->arbitration_full_range = o.arbitration->first;
-    m->arbitration_free_range = o.arbitration->second;
-  }
-}
-
-}  // namespace
 
 void export_run(const std::string& run_dir, const std::string& out, const std::string& which,
-                const std::string& git_revision, const DeployOverrides& overrides) {
+                const std::string& git_revision, const DeployConfig& overrides) {
   namespace fs = std::filesystem;
   const fs::path dir(run_dir);
   if (!fs::exists(dir / "config.yaml"))

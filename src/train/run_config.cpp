@@ -50,6 +50,18 @@ RunConfig parse_run_config(const io::YamlDoc& doc, const std::string& base_dir) 
   c.logging.log_every = lg.get_in<int>("log_every", 10, 1, 1000000);
   lg.finish();
 
+  if (root.has("deploy")) {
+    io::MapReader d = root.map("deploy");
+    if (d.has("output_filter")) c.deploy.output_filter = d.get_in<double>("output_filter", 0.0, 0.0, 0.99);
+    if (d.has("output_filter_fade_range"))
+      c.deploy.output_filter_fade_range = d.get_in<double>("output_filter_fade_range", 0.0, 0.0, 1000.0);
+    if (d.has("arbitration")) {
+      io::MapReader a = d.map("arbitration");
+      c.deploy.arbitration = env::parse_arbitration(a);
+    }
+    d.finish();
+  }
+
   if (c.trainer.total_steps == 0 && c.trainer.total_episodes == 0)
     root.fail("train", "set train.total_steps or train.total_episodes: a run needs an end");
   root.finish();

@@ -45,6 +45,28 @@ TEST(RunConfig, UnknownKeysWrongTypesAndRangesNameFileLineAndKey) {
             std::string::npos);
 }
 
+TEST(RunConfig, DeploySectionDefaultsToTheEnvAndIsValidated) {
+  auto parse = [](const std::string& yaml) {
+    return train::parse_run_config(io::YamlDoc::from_string(yaml, "cfg.yaml"), CDDS_SOURCE_DIR);
+  };
+  train::RunConfig c = parse(kBase);
+  EXPECT_FALSE(c.deploy.output_filter || c.deploy.output_filter_fade_range || c.deploy.arbitration);
+  c = parse(kBase + "deploy: {output_filter: 0.7, arbitration: {full_range: 0.5}}\n");
+  EXPECT_DOUBLE_EQ(c.deploy.output_filter.value_or(-1), 0.7);
+  EXPECT_FALSE(c.deploy.output_filter_fade_range);
+  ASSERT_TRUE(c.deploy.arbitration);
+  EXPECT_DOUBLE_EQ(c.deploy.arbitration->first, 0.5);
+  EXPECT_DOUBLE_EQ(c.deploy.arbitration->second, 1.5);  // the default free_range
+  EXPECT_EQ(error_of(kBase + "deploy: {output_filter: 1}\n"),
+            "cfg.yaml:3: deploy.output_filter: must be in [0, 0.99], got 1");
+  EXPECT_NE(error_of(kBase + "deploy:\n  arbitration: {full_range: 2}\n")
+                .find("cfg.yaml:4: deploy.arbitration.full_range: must be below free_range"),
+            std::string::npos)
+      << error_of(kBase + "deploy:\n  arbitration: {full_range: 2}\n");
+  EXPECT_NE(error_of(kBase + "deploy: {filter: 0.5}\n").find("deploy.filter: unknown key"),
+            std::string::npos);
+}
+
 TEST(RunConfig, OverridesAreValidatedTheSameWay) {
   EXPECT_EQ(error_of(kBase, {"td3.tau=5"}), "--set td3.tau: must be in [0, 1], got 5");
   EXPECT_EQ(error_of(kBase, {"train.shedule=per_step"}),

@@ -250,6 +250,45 @@ TEST(TrainCli, ExportCarriesTheOutputFilter) {
   fs::remove_all(out);
 }
 
+TEST(TrainCli, DeploySectionSetsTheExportedPostProcessingAndNotTheTraining) {
+  const fs::path plain = test::fresh_dir("train_deploy_plain"), out = test::fresh_dir("train_deploy");
+  ASSERT_EQ(run_cdds("train --config configs/smoke.yaml --set train.total_episodes=4 --out " +
+                     plain.string())
+                .exit_code,
+            0);
+  ASSERT_EQ(run_cdds("train --config configs/smoke.yaml --set train.total_episodes=4 "
+                     "--set deploy.output_filter=0.6 --set deploy.output_filter_fade_range=1 "
+                     "--set deploy.arbitration.free_range=1.2 --out " + out.string())
+                .exit_code,
+            0);
+  // The same training: every metrics.csv column but the wall-clock ones is identical.
+  auto learning_columns = [](const fs::path& csv) {
+    std::stringstream in(test::slurp(csv));
+    std::string line, kept;
+    while (std::getline(in, line)) {
+      std::stringstream fields(line);
+      std::string f;
+      for (int i = 0; i < 11 && std::getline(fields, f, ','); ++i) kept += f + ",";
+      kept += "\n";
+    }
+    return kept;
+  };
+  EXPECT_EQ(learning_columns(plain / "metrics.csv"), learning_columns(out / "metrics.csv"));
+  for (const char* file : {"actor.h5", "best_actor.h5"}) {
+    const deploy::PolicyMeta m = deploy::load_actor((out / file).string()).meta;
+    EXPECT_DOUBLE_EQ(m.output_filter_alpha, 0.6) << file;
+    EXPECT_DOUBLE_EQ(m.output_filter_fade_range, 1.0) << file;
+    EXPECT_DOUBLE_EQ(m.arbitration_full_range, 0.8) << file;
+    EXPECT_DOUBLE_EQ(m.arbitration_free_range, 1.2) << file;
+  }
+  const auto e = run_cdds("export --run " + out.string() + " --which latest --out " +
+                          (out / "e.h5").string());
+  ASSERT_EQ(e.exit_code, 0) << e.output;
+  EXPECT_DOUBLE_EQ(deploy::load_actor((out / "e.h5").string()).meta.output_filter_alpha, 0.6);
+  fs::remove_all(plain);
+  fs::remove_all(out);
+}
+
 TEST(TrainCli, ExportCarriesTheArbitration) {
   const fs::path out = test::fresh_dir("train_arbitration");
   ASSERT_EQ(run_cdds("train --config configs/smoke.yaml --set env.arbitration.free_range=1.4 "

@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cdds/env/env.hpp"
@@ -64,6 +65,9 @@ struct WheelchairEnvConfig {
 // against `base_dir` (the config file's directory). The world is checked against the chair (start
 // footprint) here, so that errors show when the config is read.
 WheelchairEnvConfig parse_wheelchair_env(io::MapReader& env, const std::string& base_dir);
+// Reads an `arbitration: {full_range, free_range}` map (m; defaults 0.8 and 1.5): returns
+// {full_range, free_range}, {0, 0} when free_range is 0 (off); fails on full_range >= free_range.
+std::pair<double, double> parse_arbitration(io::MapReader& r);
 // A config with every default and the given world file (cdds scan, cdds bench env, tests).
 WheelchairEnvConfig default_wheelchair_env(const std::string& world_path,
                                            const std::vector<std::string>& overrides = {});

@@ -11,7 +11,8 @@
 namespace cdds::train {
 
 // The actor's layers and activations plus what a deployer needs to feed it: the LiDAR geometry
-// and bins, the speed limits of Eq. 4, the control period, the config hash and git revision.
+// and bins, the speed limits of Eq. 4, the control period, the output filter and arbitration
+// (the env's, replaced by the config's `deploy:` items), the config hash and git revision.
 // Only wheelchair runs can be exported (the metadata describe the wheelchair's observation).
 deploy::ActorModel make_actor_model(const nn::Mlp& actor, const RunConfig& config,
                                     const std::string& git_revision);
@@ -20,22 +21,12 @@ deploy::ActorModel make_actor_model(const nn::Mlp& actor, const RunConfig& confi
 
 namespace cdds::train {
 
-// Deployment-side settings `cdds export` may set in place of the training config's: the actor
-// runs exactly as trained, only the post-processing of its commands changes (docs/formats.md).
-struct DeployOverrides {
-  // meta/output_filter_alpha in [0, 1) and meta/output_filter_fade_range (m, >= 0); default: as
-  // trained
-  std::optional<std::pair<double, double>> output_filter;
-  // meta/arbitration_{full,free}_range (m), 0 <= full < free, or {0, 0} = off; default: as trained
-  std::optional<std::pair<double, double>> arbitration;
-};
-
 // `cdds export`: writes the actor of the run in `run_dir` to `out` in the deployment format.
 // which = "latest": the actor of the run's checkpoint.h5 (the end of the run, or where it was
 // interrupted); "best": the run's best_actor.h5 (best periodic evaluation return), re-validated.
-// `overrides` then replace the filter and the arbitration; the result is validated before it is
-// written (InputError naming the item).
+// `overrides` (cdds export --output-filter, --arbitration) then replace the filter and the
+// arbitration; the result is validated before it is written (InputError naming the item).
 void export_run(const std::string& run_dir, const std::string& out, const std::string& which,
-                const std::string& git_revision, const DeployOverrides& overrides = {});
+                const std::string& git_revision, const DeployConfig& overrides = {});
 
 }  // namespace cdds::train

@@ -9,11 +9,14 @@
 //   evaluation: {...}       # EvaluationConfig below
 //   checkpoint: {...}       # CheckpointConfig below
 //   logging: {...}          # LoggingConfig below
+//   deploy: {...}           # DeployConfig below
 #pragma once
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cdds/env/env.hpp"
@@ -41,6 +44,16 @@ struct LoggingConfig {
   int log_every = 10;             // episodes between log lines when not a bar; default 10
 };
 
+// `deploy:` what the exported actor (actor.h5, best_actor.h5, cdds export) does with its
+// commands, when it differs from training: the output filter and the authority arbitration of
+// cdds/deploy/observation.hpp. Training ignores this section. Each item defaults to the env's.
+struct DeployConfig {
+  std::optional<double> output_filter;             // alpha in [0, 1); default env.output_filter
+  std::optional<double> output_filter_fade_range;  // m, >= 0; default env.output_filter_fade_range
+  // {full_range, free_range} (m), {0, 0} = off; default env.arbitration
+  std::optional<std::pair<double, double>> arbitration;
+};
+
 enum class EnvType { kWheelchair, kPendulum };
 
 struct RunConfig {
@@ -54,6 +67,7 @@ struct RunConfig {
   EvaluationConfig evaluation;
   CheckpointConfig checkpoint;
   LoggingConfig logging;
+  DeployConfig deploy;
   std::string resolved_yaml;        // the document with overrides, as recorded in the run
   std::string hash;                 // hash of resolved_yaml
 };
