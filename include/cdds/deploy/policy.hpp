@@ -24,7 +24,8 @@ class Policy {
   // load_actor(path), then the Policy.
   static Policy load(const std::string& path);
 
-  // `bins`: lidar_bins minima (m); speeds in m/s and rad/s. Applies the output filter.
+  // `bins`: lidar_bins minima (m); speeds in m/s and rad/s. Applies the output filter and the
+  // authority arbitration of the model's meta (observation.hpp).
   Command act_bins(const float* bins, double v_user, double omega_user, double v_chair,
                    double omega_chair);
   // `ranges`: a raw scan of n = lidar_beams ranges (m), beam 0 on the right. InputError if n
