@@ -34,6 +34,9 @@ class CApiTest : public ::testing::Test {
     meta.v_max = 0.9;
     meta.omega_max = 1.1;
     meta.output_filter_alpha = 0.3;
+    meta.output_filter_fade_range = 1.0;  // the scans below are 0.5 m away at the nearest:
+    meta.arbitration_full_range = 0.3;    // filter and arbitration both act part-way
+    meta.arbitration_free_range = 1.0;
     model_ = make_zero_actor({25, 64, 32, 2}, {"relu", "relu", "tanh"}, meta);
     uint64_t s = 12345;
     for (auto& w : model_.W) w = w.unaryExpr([&](float) { return next_weight(s); });
