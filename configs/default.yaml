@@ -1,25 +1,28 @@
-# What we recommend (docs/training.md has the runs behind every choice, "Third pass" the last):
+# What we recommend (docs/training.md has the runs behind every choice, "Fourth pass" the last):
 # - worlds: an open 10 x 10 m room with random boxes kept 0.6 m off the pilot user's route
-#   (worlds/train/open_boxes.yaml, 3 episodes in 4), so that following the user is usually
-#   right and the policy learns to deviate only near obstacles (in the paper's maze the pilot
-#   heads through walls and the policy learned to ignore it), and a serpentine of 1.6-2.2 m
-#   corridors with six turns (worlds/train/corridors_turns.yaml, 1 in 4);
+#   (worlds/train/open_boxes.yaml, weight 3), so that following the user is usually right and the
+#   policy learns to deviate only near obstacles (in the paper's maze the pilot heads through walls
+#   and the policy learned to ignore it); a serpentine of 1.6-2.2 m corridors with six turns
+#   (worlds/train/corridors_turns.yaml, weight 1); 0.95 m hallways with doors
+#   (worlds/train/hallway_doors.yaml, weight 0.5);
 # - a reward that pays for following rather than for staying alive (small alpha, larger
-#   beta/theta, epsilon 0.15, K_c 10 spread over the last 10 steps) plus a jerk penalty
-#   (k_jerk 0.02, Eq. 9 per step);
+#   beta/theta, epsilon 0.15, K_c 10 spread over the last 10 steps), a safety distance d_s of
+#   3 cm (at 10 cm, passing a 0.81 m door, 5.5 cm a side, is penalised), and a jerk
+#   penalty (k_jerk 0.02, Eq. 9 per step);
 # - gamma 0.97; small networks, one update per environment step at lr 3e-4, 600k steps (about
-#   7 min on one thread), exploration noise 0.3 -> 0.02 over the first half of the run;
+#   8 min on one thread), exploration noise 0.3 -> 0.02 over the first half of the run;
 # - deployed (not trained) with a low-pass filter on the commands that fades out near obstacles
 #   and a proximity arbitration that hands the joystick through with nothing within 1.5 m
-#   (docs/training.md, "Fourth pass": trained with either, the policies came out jerkier).
+#   (trained with either, the policies came out jerkier).
 seed: 1
 env:
   worlds:
     - {file: ../worlds/train/open_boxes.yaml, weight: 3, overrides: [random_boxes.clearance_route=0.6]}
     - {file: ../worlds/train/corridors_turns.yaml, weight: 1}
+    - {file: ../worlds/train/hallway_doors.yaml, weight: 0.5}
   max_steps: 500
   observation: {bins: 21}
-  reward: {k_c: 10, d_s: 0.1, alpha: 0.25, beta: 2, theta: 2, k_v: 0.15, epsilon: 0.15,
+  reward: {k_c: 10, d_s: 0.03, alpha: 0.25, beta: 2, theta: 2, k_v: 0.15, epsilon: 0.15,
            k_omega: 1, k_jerk: 0.02}
   user:
     mix: {wanderer: 0, pilot: 1}

@@ -24,7 +24,7 @@ const std::string kBase = "env: {world: worlds/maze_10x10.yaml}\ntrain: {total_e
 }  // namespace
 
 TEST(RunConfig, EveryShippedConfigParses) {
-  for (const char* name : {"smoke", "pendulum", "default", "open_room", "paper", "doors"}) {
+  for (const char* name : {"smoke", "pendulum", "default", "corridors", "open_room", "paper", "doors"}) {
     const std::string path = std::string(CDDS_SOURCE_DIR) + "/configs/" + name + ".yaml";
     EXPECT_NO_THROW(train::load_run_config(path, {})) << name;
   }
