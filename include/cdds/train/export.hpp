@@ -1,7 +1,6 @@
 // Turns the training-side actor into the deployment format (cdds/deploy/actor_model.hpp).
 #pragma once
 
-#include <optional>
 #include <string>
 
 #include "cdds/deploy/actor_model.hpp"
