@@ -9,8 +9,9 @@
 #   beta/theta, epsilon 0.15, K_c 10 spread over the last 10 steps), a safety distance d_s of
 #   3 cm (at 10 cm, passing a 0.81 m door, 5.5 cm a side, is penalised), and a jerk
 #   penalty (k_jerk 0.02, Eq. 9 per step);
-# - gamma 0.97; small networks, one update per environment step at lr 3e-4, 600k steps (about
-#   8 min on one thread), exploration noise 0.3 -> 0.02 over the first half of the run;
+# - gamma 0.97; small networks, one update per environment step at lr 3e-4, 1M steps (about
+#   12 min on one thread with a second run sharing the machine; 600k passed the corridor doors
+#   less often), exploration noise 0.3 -> 0.02 over the first 300k steps;
 # - deployed (not trained) with a low-pass filter on the commands that fades out near obstacles
 #   and a proximity arbitration that hands the joystick through with nothing within 1.5 m
 #   (trained with either, the policies came out jerkier).
@@ -42,7 +43,7 @@ train:
   warmup: 5000
   exploration: {sigma_start: 0.3, sigma_end: 0.02, decay_steps: 300000}
   delayed_reward: {n: 10, shape: linear}
-  total_steps: 600000
+  total_steps: 1000000
   total_episodes: 0
   buffer_capacity: 1000000
   threads: 1
