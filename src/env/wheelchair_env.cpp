@@ -151,11 +151,9 @@ Vec WheelchairEnv::observation() const {
 
 double WheelchairEnv::nearest_range() const {
   const sim::LidarSpec& l = *config_->lidar;
-  float r = static_cast<float>(l.range_max);  // the minimum of the clipped scan, as its bins'
-  for (const float x : sim_->scan()) {
-    if (!std::isnan(x)) r = std::min(r, std::max(x, static_cast<float>(l.range_min)));
-  }
-  return r;
+  const std::vector<float>& scan = sim_->scan();
+  return deploy::nearest_range(scan.data(), static_cast<int>(scan.size()),
+                               static_cast<float>(l.range_min), static_cast<float>(l.range_max));
 }
 
 Vec WheelchairEnv::reset(uint64_t seed) {

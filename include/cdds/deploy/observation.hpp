@@ -119,8 +119,9 @@ inline void map_action(ActionMode mode, float a1, float a2, double v_user, doubl
   }
 }
 
-// The nearest range (m) of binned minima, each clipped to [range_min, range_max] (a NaN bin
-// reads range_max, as in fill_observation): the r of the authority arbitration.
+// The nearest range (m) of n binned minima or of a raw scan (the same number), each clipped to
+// [range_min, range_max] (a NaN entry reads range_max, as in fill_observation): the r of the
+// output filter's fade and of the authority arbitration.
 inline float nearest_range(const float* bins_m, int bins, float range_min, float range_max) {
   float r = range_max;
   for (int g = 0; g < bins; ++g) {
