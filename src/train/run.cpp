@@ -105,6 +105,26 @@ void truncate_csv(const fs::path& path, int64_t episodes) {
   io::write_text_atomic(path.string(), kept);
 }
 
+// snapshots/actor_<env steps, 9 digits>.h5: names sort by step.
+std::string snapshot_name(int64_t env_steps) {
+  char name[40];
+  std::snprintf(name, sizeof name, "actor_%09lld.h5", static_cast<long long>(env_steps));
+  return name;
+}
+
+// After a resume, snapshots written past the checkpoint (by a run killed without a clean stop)
+// go away, as the CSV rows do: the resumed run writes its own.
+void remove_snapshots_after(const fs::path& snapshots, int64_t env_steps) {
+  std::error_code ec;
+  if (!fs::is_directory(snapshots, ec)) return;
+  for (const auto& entry : fs::directory_iterator(snapshots)) {
+    const std::string name = entry.path().filename().string();
+    long long steps = 0;
+    if (std::sscanf(name.c_str(), "actor_%lld.h5", &steps) == 1 && steps > env_steps)
+      fs::remove(entry.path(), ec);
+  }
+}
+
 struct Evaluation {
   double return_mean = 0, return_std = 0, collision_rate = 0, length_mean = 0;
   std::vector<double> extras_mean;
@@ -211,6 +231,7 @@ int run_training(const TrainOptions& opt) {
     load_checkpoint(ckpt.string(), visit_all);
     truncate_csv(dir / "metrics.csv", trainer.episodes());
     truncate_csv(dir / "eval.csv", trainer.episodes());
+    remove_snapshots_after(dir / "snapshots", trainer.env_steps());
   }
   const bool wheelchair = cfg.env_type == EnvType::kWheelchair;
   auto save_actor_file = [&](const Eigen::VectorXf& params, const fs::path& path) {
@@ -261,6 +282,14 @@ int run_training(const TrainOptions& opt) {
                 cfg.hash + ", " + std::to_string(cfg.trainer.envs) + " env(s), " +
                 std::to_string(trainer.threads()) + " thread(s))" +
                 (resuming ? " from episode " + std::to_string(trainer.episodes()) : ""));
+
+  const int64_t snap_every = cfg.checkpoint.snapshot_every;
+  if (snap_every > 0 && wheelchair) {
+    fs::create_directories(dir / "snapshots", ec);
+    if (ec)
+      throw RuntimeError((dir / "snapshots").string() + ": cannot create directory: " +
+                         ec.message());
+  }
 
   // 4. The loop, one round (an episode in each environment) at a time.
   InterruptGuard guard;
@@ -322,6 +351,10 @@ int run_training(const TrainOptions& opt) {
       row.push_back(best ? "1" : "0");
       eval_csv.row(row);
     }
+    // The snapshot before the checkpoint: a run killed between the two writes it again on resume.
+    const int64_t steps = trainer.env_steps();
+    if (snap_every > 0 && wheelchair && steps_before / snap_every != steps / snap_every)
+      save_actor_file(td3.actor().params(), dir / "snapshots" / snapshot_name(steps));
     if (crossed(cfg.checkpoint.every)) checkpoint();
 
     ProgressSnapshot snap;

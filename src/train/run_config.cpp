@@ -43,6 +43,7 @@ RunConfig parse_run_config(const io::YamlDoc& doc, const std::string& base_dir) 
   io::MapReader ck = root.map("checkpoint");
   c.checkpoint.every = ck.get_in<int>("every", 50, 0, 1000000);
   c.checkpoint.replay_buffer = ck.get<bool>("replay_buffer", true);
+  c.checkpoint.snapshot_every = ck.get_in<int64_t>("snapshot_every", 0, 0, 1000000000000);
   ck.finish();
 
   io::MapReader lg = root.map("logging");

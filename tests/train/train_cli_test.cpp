@@ -3,9 +3,13 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
+#include <sstream>
 #include <thread>
+#include <vector>
 
 #include "cdds/deploy/actor_model.hpp"
 #include "cdds/deploy/policy.hpp"
@@ -54,6 +58,7 @@ TEST(TrainCli, SmokeRunWritesEveryFile) {
   for (const char* f : {"config.yaml", "metrics.csv", "eval.csv", "summary.json", "checkpoint.h5",
                         "best_actor.h5", "actor.h5"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
+  EXPECT_FALSE(fs::exists(out / "snapshots")) << "snapshots are off by default";
   EXPECT_EQ(lines_of(out / "metrics.csv"), 1u + 8u);  // header + 8 episodes
   EXPECT_EQ(lines_of(out / "eval.csv"), 1u + 2u);     // evaluations at episodes 4 and 8
   const std::string header = test::slurp(out / "metrics.csv").substr(0, 200);
@@ -135,6 +140,55 @@ TEST(TrainCli, InterruptedAndResumedRunIsBitIdentical) {
   EXPECT_EQ(metrics_without_timing(full / "metrics.csv"), metrics_without_timing(part / "metrics.csv"));
   // Resuming a finished run, or with a new config, is refused.
   EXPECT_EQ(run_cdds("train --resume " + part.string() + " --set td3.tau=0.1").exit_code, 2);
+  fs::remove_all(full);
+  fs::remove_all(part);
+}
+
+// The env steps of the snapshots in <run>/snapshots, from their names, in order.
+std::vector<long long> snapshot_steps(const fs::path& run) {
+  std::vector<long long> steps;
+  for (const auto& e : fs::directory_iterator(run / "snapshots")) {
+    long long s = -1;
+    EXPECT_EQ(std::sscanf(e.path().filename().c_str(), "actor_%lld.h5", &s), 1) << e.path();
+    steps.push_back(s);
+  }
+  std::sort(steps.begin(), steps.end());
+  return steps;
+}
+
+TEST(TrainCli, SnapshotsAreWrittenPastEachMultipleAndSurviveAResume) {
+  const fs::path full = test::fresh_dir("train_snap_full"), part = test::fresh_dir("train_snap_part");
+  const std::string set = " --set checkpoint.snapshot_every=60";
+  ASSERT_EQ(run_cdds("train --config configs/smoke.yaml --out " + full.string() + set).exit_code, 0);
+  // Expected: the first episode end at or past each multiple of 60 env steps (metrics.csv).
+  std::vector<long long> expected;
+  {
+    std::stringstream in(test::slurp(full / "metrics.csv"));
+    std::string line;
+    std::getline(in, line);
+    long long before = 0;
+    while (std::getline(in, line)) {
+      const long long steps = std::stoll(line.substr(line.find(',') + 1));
+      if (before / 60 != steps / 60) expected.push_back(steps);
+      before = steps;
+    }
+  }
+  ASSERT_GE(expected.size(), 2u);
+  EXPECT_EQ(snapshot_steps(full), expected);
+  for (long long s : expected) {
+    char name[40];
+    std::snprintf(name, sizeof name, "actor_%09lld.h5", s);
+    EXPECT_NO_THROW(deploy::load_actor((full / "snapshots" / name).string())) << name;
+  }
+  // Interrupted, with a stray snapshot past its checkpoint (as a killed run leaves), then resumed:
+  // the same snapshots, weight for weight, and the stray one gone.
+  ASSERT_EQ(run_cdds("train --config configs/smoke.yaml --stop-after 3 --out " + part.string() + set)
+                .exit_code, 130);
+  fs::copy_file(full / "actor.h5", part / "snapshots" / "actor_999999999.h5");
+  ASSERT_EQ(run_cdds("train --resume " + part.string()).exit_code, 0);
+  EXPECT_EQ(snapshot_steps(part), expected);
+  for (const auto& e : fs::directory_iterator(full / "snapshots"))
+    expect_same_actor(e.path(), part / "snapshots" / e.path().filename());
   fs::remove_all(full);
   fs::remove_all(part);
 }

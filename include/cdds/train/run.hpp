@@ -6,6 +6,8 @@
 //   <out>/checkpoint.h5   the latest checkpoint (every checkpoint.every episodes, on SIGINT/SIGTERM, at the end)
 //   <out>/best_actor.h5   the actor with the best evaluation return so far, among evaluations
 //                         after learning started (wheelchair runs)
+//   <out>/snapshots/actor_<env steps>.h5   the actor every checkpoint.snapshot_every env steps
+//                         (wheelchair runs; none by default)
 //   <out>/actor.h5        the final actor (wheelchair runs), the same format as `cdds export`
 //   <out>/summary.json    objective (mean return of the last 10 episodes) and final evaluation
 #pragma once

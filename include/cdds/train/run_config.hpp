@@ -37,6 +37,10 @@ struct EvaluationConfig {
 struct CheckpointConfig {
   int every = 50;             // episodes between checkpoints (0 = only at the end); default 50
   bool replay_buffer = true;  // store the replay buffer (needed for a bit-identical resume); true
+  // env steps between actor snapshots (<out>/snapshots/, for choosing an actor afterwards, e.g.
+  // with tools/select_actor.sh); one is written at the first episode end past each multiple;
+  // 0 = none; default 0
+  int64_t snapshot_every = 0;
 };
 
 struct LoggingConfig {
