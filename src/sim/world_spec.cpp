@@ -259,6 +259,51 @@ void derive_obstacles(WorldSpec& w) {
   for (const auto& rc : w.boxes) w.obstacles.push_back(rc);
 }
 
+// The world reflected about its vertical centre line x = width / 2: every point's x becomes
+// width - x, every angle theta becomes pi - theta (headings) or -theta (rectangles), so a left
+// turn becomes a right turn. The derived obstacles are derived again.
+void mirror_x(WorldSpec& w) {
+  const double W = w.width;
+  auto flip = [W](Vec2& p) { p.x = W - p.x; };
+  auto flip_rect = [&](Rect& r) {
+    flip(r.center);
+    r.angle = -r.angle;
+  };
+  auto flip_region = [W](Vec2& lo, Vec2& hi) {
+    const double lo_x = lo.x;
+    lo.x = W - hi.x;
+    hi.x = W - lo_x;
+  };
+  for (auto& ws : w.walls) {
+    flip(ws.from);
+    flip(ws.to);
+  }
+  for (auto& r : w.rect_walls) flip_rect(r);
+  for (auto& r : w.boxes) flip_rect(r);
+  for (auto& d : w.doors) {
+    flip(d.from);
+    flip(d.to);
+    flip(d.at);
+  }
+  RandomBoxesSpec& rb = w.random_boxes;
+  flip_region(rb.region_lo, rb.region_hi);
+  const double angle_min = rb.angle_min;
+  rb.angle_min = -rb.angle_max;
+  rb.angle_max = -angle_min;
+  StartSpec& st = w.start;
+  st.pose.x = W - st.pose.x;
+  st.pose.theta = std::atan2(std::sin(M_PI - st.pose.theta), std::cos(M_PI - st.pose.theta));
+  flip_region(st.region_lo, st.region_hi);
+  const double heading_lo = st.heading_lo;  // a range, so not wrapped to [-pi, pi]
+  st.heading_lo = M_PI - st.heading_hi;
+  st.heading_hi = M_PI - heading_lo;
+  for (auto& p : w.route) flip(p);
+  flip(w.goal.center);
+  flip_region(w.goal.lo, w.goal.hi);
+  w.obstacles.clear();
+  derive_obstacles(w);
+}
+
 WorldSpec parse_doc(const io::YamlDoc& doc) {
   WorldSpec w;
   w.file = doc.file();
@@ -281,6 +326,7 @@ WorldSpec parse_doc(const io::YamlDoc& doc) {
   parse_random_boxes(r, w);
   parse_start(r, w);
   parse_route_and_goal(r, w);
+  if (r.get<bool>("mirror", false)) mirror_x(w);
   r.raw("eval");  // the evaluation's section (cdds::eval reads it), not the simulator's
   r.finish();
   return w;

@@ -189,3 +189,40 @@ TEST(Determinism, SameSeedSameCommandsSameTrajectory) {
     ASSERT_EQ(a.collided(), b.collided());
   }
 }
+
+TEST(Mirror, TheMirroredWorldDrivesAsTheMirrorImage) {
+  const char* text = R"(name: asym
+arena: {width: 8, height: 6}
+walls:
+  - {from: [0, 2], to: [3, 2]}
+  - {center: [6, 4.5], size: [1.0, 0.4], angle: 0.3}
+boxes:
+  - {center: [4.5, 2.5], size: [0.5, 0.4], angle: 0.7}
+doors:
+  - {from: [5, 0], to: [5, 6], at: [5, 1.2], width: 0.9}
+start: {pose: [2, 1, 0.4]}
+)";
+  const auto chair = std::make_shared<const ChairSpec>();
+  const auto world_a = std::make_shared<const WorldSpec>(parse_world(text, "a.yaml"));
+  const auto world_b = std::make_shared<const WorldSpec>(parse_world(text, "b.yaml", {"mirror=true"}));
+  Simulation a(world_a, chair, quiet_lidar()), b(world_b, chair, quiet_lidar());
+  a.reset(1);
+  b.reset(1);
+  const int beams = static_cast<int>(a.scan().size());
+  int far = 0, compared = 0;
+  for (int k = 0; k < 60; ++k) {
+    const double v = 0.5, omega = 0.6 * std::sin(0.1 * k);
+    a.step(v, omega);
+    b.step(v, -omega);  // the mirror image of a left turn is a right turn
+    const Pose pa = a.pose(), pb = b.pose();
+    ASSERT_NEAR(pb.x, 8 - pa.x, 1e-3) << "step " << k;
+    ASSERT_NEAR(pb.y, pa.y, 1e-3) << "step " << k;
+    ASSERT_NEAR(std::remainder(pb.theta - (M_PI - pa.theta), 2 * M_PI), 0, 1e-3) << "step " << k;
+    ASSERT_EQ(a.collided(), b.collided()) << "step " << k;
+    // Beam i looks right of the heading as much as beam beams-1-i looks left.
+    for (int i = 0; i < beams; ++i, ++compared)
+      if (std::abs(a.scan()[i] - b.scan()[beams - 1 - i]) > 1e-2) ++far;
+  }
+  EXPECT_LE(far, compared / 200) << "beams whose range differs from the mirrored beam's";
+  EXPECT_LT(a.nearest_obstacle_distance(), 10.0);
+}

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -64,6 +65,55 @@ TEST(WorldSpec, ParsesAGoodWorld) {
   EXPECT_FALSE(w.point_in_obstacle({2, 2.15}));
   EXPECT_TRUE(w.point_in_obstacle({4.05, 2}));   // square cap beyond the end point
   EXPECT_FALSE(w.point_in_obstacle({4.15, 2}));
+}
+
+TEST(WorldSpec, MirrorReflectsEverythingAboutTheCentreLine) {
+  const auto w = parse_world(kGood, "good.yaml");
+  const auto m = parse_world(kGood, "good.yaml", {"mirror=true"});
+  const double W = w.width;
+  ASSERT_EQ(m.obstacles.size(), w.obstacles.size());
+  // Each obstacle reflected is one of the mirror's (the left and right boundary walls swap).
+  for (size_t i = 0; i < w.obstacles.size(); ++i) {
+    int matches = 0;
+    for (const auto& o : m.obstacles) {
+      double worst = 0;
+      for (const auto& p : w.obstacles[i].corners()) {
+        double best = 1e9;
+        for (const auto& q : o.corners()) best = std::min(best, std::hypot(W - p.x - q.x, p.y - q.y));
+        worst = std::max(worst, best);
+      }
+      if (worst < 1e-9) ++matches;
+    }
+    EXPECT_EQ(matches, 1) << "obstacle " << i;
+  }
+  EXPECT_TRUE(m.point_in_obstacle({W - 2, 2.05}));
+  EXPECT_FALSE(m.point_in_obstacle({2, 2.05}));
+  EXPECT_DOUBLE_EQ(m.start.pose.x, W - 1);
+  EXPECT_NEAR(std::abs(m.start.pose.theta), M_PI, 1e-12);  // facing -x
+  EXPECT_DOUBLE_EQ(m.route[1].x, W - 4.5);
+  EXPECT_DOUBLE_EQ(m.route[1].y, 3);
+  EXPECT_TRUE(m.goal.contains({W - 9.2, 3.1}));
+  EXPECT_DOUBLE_EQ(m.doors[0].at.x, W - 5);
+
+  const char* drawn = R"(name: drawn
+arena: {width: 10, height: 6}
+random_boxes: {count: [2, 4], angle: [0.1, 0.4], region: [[1, 1], [3, 5]]}
+start: {region: [[1, 1], [2, 2]], heading: [-0.5, 0.25]}
+goal: {region: [[8, 1], [9.5, 2]]}
+mirror: true
+)";
+  const auto r = parse_world(drawn, "drawn.yaml");
+  EXPECT_DOUBLE_EQ(r.start.region_lo.x, W - 2);
+  EXPECT_DOUBLE_EQ(r.start.region_hi.x, W - 1);
+  EXPECT_DOUBLE_EQ(r.start.heading_lo, M_PI - 0.25);
+  EXPECT_DOUBLE_EQ(r.start.heading_hi, M_PI + 0.5);
+  EXPECT_DOUBLE_EQ(r.random_boxes.region_lo.x, W - 3);
+  EXPECT_DOUBLE_EQ(r.random_boxes.region_hi.x, W - 1);
+  EXPECT_DOUBLE_EQ(r.random_boxes.angle_min, -0.4);
+  EXPECT_DOUBLE_EQ(r.random_boxes.angle_max, -0.1);
+  EXPECT_TRUE(r.goal.contains({1.0, 1.5}));
+  EXPECT_FALSE(r.goal.contains({8.5, 1.5}));
+  EXPECT_NE(error_of(kGood, {"mirror=3"}).find("mirror"), std::string::npos);
 }
 
 TEST(WorldSpec, DoorGapHasExactlyTheWidth) {

@@ -95,6 +95,11 @@ struct WorldSpec {
   bool point_in_obstacle(Vec2 p) const;
 };
 
+// A world file's top-level `mirror: true` (default false) reflects the whole world about
+// x = width / 2 after reading it (walls, doors, boxes, random-box region, start, route, goal;
+// headings theta -> pi - theta): the same place with every turn the other way round. With an
+// override (`mirror=true`) it turns any world into its mirror image.
+//
 // Parses a world file strictly; `overrides` are "key.path=value" strings applied before reading
 // (YamlDoc::apply_override), e.g. "doors.0.width=0.9". Errors are InputErrors naming
 // file:line: key (or --set key).
