@@ -17,9 +17,10 @@
 # Each trial's evaluation goes to DIR/trials/<id>/eval_<which>/ (cdds eval's outputs, actor.h5);
 # a trial already evaluated with the same settings is not evaluated again. eval_leaderboard.csv
 # columns: rank, trial, successes and collisions (runs, summed over every scenario at its
-# nominal door width), then per scenario <scenario>_success, <scenario>_collisions (runs),
-# <scenario>_speed (m/s), <scenario>_jerk (rad/s^2), then one column per swept key. Ranked by
-# successes (descending), then collisions (ascending). Trials not "ok" are left out.
+# nominal door width), jerk (rad/s^2, the mean over scenarios of their mean jerkiness), then per
+# scenario <scenario>_success, <scenario>_collisions (runs), <scenario>_speed (m/s),
+# <scenario>_jerk (rad/s^2), then one column per swept key. Ranked by successes (descending),
+# then collisions (ascending), then jerk (ascending). Trials not "ok" are left out.
 set -euo pipefail
 
 die() {
@@ -94,27 +95,7 @@ while IFS=$'\t' read -r id overrides; do
   [ -f "$results" ] && [ -f "$dir/trials/$id/eval_$which/settings" ] || continue
   [ -n "$keys" ] || keys=$(printf '%s\n' $overrides | sed 's/=.*//' | paste -sd, -)
   values=$(printf '%s\n' $overrides | sed 's/^[^=]*=//' | paste -sd, -)
-  # Per scenario at its nominal width (sweep == 0): success and collision counts, mean speed
-  # and mean jerkiness over the runs, scenarios in name order.
-  line=$(awk -F, '
-    NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
-    $col["controller"] == "cdds" && $col["sweep"] == "0" {
-      s = $col["scenario"]; seen[s] = 1; n[s]++
-      succ[s] += $col["success"]; coll[s] += ($col["collisions"] > 0)
-      speed[s] += $col["avg_speed"]; jerk[s] += $col["jerkiness_mean"]
-    }
-    END {
-      k = 0; for (s in seen) names[++k] = s
-      for (i = 1; i <= k; i++) for (j = i + 1; j <= k; j++)
-        if (names[j] < names[i]) { t = names[i]; names[i] = names[j]; names[j] = t }
-      head = ""; body = ""; ts = 0; tc = 0
-      for (i = 1; i <= k; i++) {
-        s = names[i]; ts += succ[s]; tc += coll[s]
-        head = head sprintf(",%s_success,%s_collisions,%s_speed,%s_jerk", s, s, s, s)
-        body = body sprintf(",%d,%d,%.3f,%.2f", succ[s], coll[s], speed[s] / n[s], jerk[s] / n[s])
-      }
-      printf "%s\t%d,%d%s\n", head, ts, tc, body
-    }' "$results")
+  line=$(awk -f "$repo/tools/sweep/eval_row.awk" "$results")
   [ -n "$header" ] || header=${line%%$'\t'*}
   printf '%s,%s%s\n' "$id" "${line#*$'\t'}" "${values:+,$values}" >> "$rows"
 done < "$dir/jobs.txt"
@@ -122,8 +103,8 @@ done < "$dir/jobs.txt"
 board=$dir/eval_leaderboard.csv  # the latest actors; the best ones rank in their own file
 [ "$which" = latest ] || board=$dir/eval_leaderboard_$which.csv
 {
-  echo "rank,trial,successes,collisions${header}${keys:+,$keys}"
-  sort -t, -k2,2nr -k3,3n "$rows" | awk '{ print NR "," $0 }'
+  echo "rank,trial,successes,collisions,jerk${header}${keys:+,$keys}"
+  sort -t, -k2,2nr -k3,3n -k4,4n "$rows" | awk '{ print NR "," $0 }'
 } > "$board.tmp"
 mv "$board.tmp" "$board"
 echo "sweep_eval: $(($(wc -l < "$board") - 1)) trials evaluated ($which actor, $runs runs per scenario); $board"

@@ -66,7 +66,9 @@ void register_export(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("export", "Export a run's actor for deployment (actor.h5)");
   cmd->add_option("--run", opt->run, "Run directory")->required();
   cmd->add_option("--out", opt->out, "Output file")->required();
-  cmd->add_option("--which", opt->which, "best (best evaluation return) or latest (checkpoint)")
+  cmd->add_option("--which", opt->which,
+                  "best (best evaluation return), latest (checkpoint) or selected "
+                  "(selected_actor.h5, written by tools/select_actor.sh)")
       ->capture_default_str();
   cmd->add_option("--output-filter", opt->output_filter,
                   "ALPHA[:FADE_RANGE]: the output low-pass filter of the exported actor (alpha in "

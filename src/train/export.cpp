@@ -71,17 +71,20 @@ void export_run(const std::string& run_dir, const std::string& out, const std::s
   const fs::path dir(run_dir);
   if (!fs::exists(dir / "config.yaml"))
     throw InputError("--run " + run_dir + ": not a run directory (no config.yaml)");
-  if (which == "best") {
-    const fs::path best = dir / "best_actor.h5";
-    if (!fs::exists(best))
-      throw InputError("--run " + run_dir + ": no best_actor.h5 yet (it is written at the first "
-                       "evaluation); use --which latest");
-    deploy::ActorModel model = deploy::load_actor(best.string());
+  if (which == "best" || which == "selected") {
+    const fs::path file = dir / (which == "best" ? "best_actor.h5" : "selected_actor.h5");
+    if (!fs::exists(file))
+      throw InputError("--run " + run_dir + ": no " + file.filename().string() +
+                       (which == "best" ? " yet (it is written at the first evaluation); use "
+                                          "--which latest"
+                                        : " (tools/select_actor.sh writes it)"));
+    deploy::ActorModel model = deploy::load_actor(file.string());
     apply(overrides, &model.meta);
     deploy::save_actor(out, model);
     return;
   }
-  if (which != "latest") throw InputError("--which: must be best or latest, got \"" + which + "\"");
+  if (which != "latest")
+    throw InputError("--which: must be best, latest or selected, got \"" + which + "\"");
   const RunConfig cfg = load_run_config((dir / "config.yaml").string(), {});
   const fs::path ckpt = dir / "checkpoint.h5";
   if (!fs::exists(ckpt)) throw InputError("--run " + run_dir + ": no checkpoint.h5");

@@ -18,7 +18,7 @@ cp "$repo/worlds/eval/wall_follow.yaml" "$repo/worlds/eval/door_open.yaml" suite
 expect_rc "sweep_eval" 0 "$repo/tools/sweep_eval.sh" sw --runs 1 --jobs 2 --suite suite --cdds "$cdds"
 lb=sw/eval_leaderboard.csv
 [ -f $lb ] || fail "no eval_leaderboard.csv"
-expect_eq "header" "rank,trial,successes,collisions,door_open_success,door_open_collisions,door_open_speed,door_open_jerk,wall_follow_success,wall_follow_collisions,wall_follow_speed,wall_follow_jerk,td3.tau" "$(head -n 1 $lb)"
+expect_eq "header" "rank,trial,successes,collisions,jerk,door_open_success,door_open_collisions,door_open_speed,door_open_jerk,wall_follow_success,wall_follow_collisions,wall_follow_speed,wall_follow_jerk,td3.tau" "$(head -n 1 $lb)"
 expect_eq "the ok trials only" "2" "$(($(wc -l < $lb) - 1))"
 expect_eq "trials" "0001 0002" "$(tail -n +2 $lb | cut -d, -f2 | sort | paste -sd' ' -)"
 tail -n +2 $lb | awk -F, 'NR > 1 && ($3 > s || ($3 == s && $4 < c)) { exit 1 } { s = $3; c = $4 }' ||

@@ -22,7 +22,8 @@ namespace cdds::train {
 
 // `cdds export`: writes the actor of the run in `run_dir` to `out` in the deployment format.
 // which = "latest": the actor of the run's checkpoint.h5 (the end of the run, or where it was
-// interrupted); "best": the run's best_actor.h5 (best periodic evaluation return), re-validated.
+// interrupted); "best": the run's best_actor.h5 (best periodic evaluation return), re-validated;
+// "selected": the run's selected_actor.h5 (tools/select_actor.sh), re-validated.
 // `overrides` (cdds export --output-filter, --arbitration) then replace the filter and the
 // arbitration; the result is validated before it is written (InputError naming the item).
 void export_run(const std::string& run_dir, const std::string& out, const std::string& which,
