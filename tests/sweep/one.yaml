@@ -1,3 +1,0 @@
-mode: grid
-params:
-  - {key: td3.tau, values: [0.005]}
