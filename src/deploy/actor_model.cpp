@@ -106,7 +106,9 @@ void validate_meta(const PolicyMeta& m, const std::string& source) {
         "must be in [0, arbitration_free_range = " + number(m.arbitration_free_range) +
             ") m, got " + number(m.arbitration_full_range));
   }
-  const std::string layout = observation_layout(m.lidar_bins);
+  const std::string history = history_error(m.obs_history);
+  if (!history.empty()) bad(source, "meta/obs_history", history);
+  const std::string layout = observation_layout(m.lidar_bins, m.obs_history);
   if (!m.obs_layout.empty() && m.obs_layout != layout) {
     bad(source, "meta/obs_layout",
         "expected \"" + layout + "\" (this library builds no other), got \"" + m.obs_layout + "\"");
@@ -164,12 +166,12 @@ void validate_actor(const ActorModel& model, const std::string& source) {
             std::to_string(model.activations.size()) + " (\"" + join(model.activations, ",") +
             "\")");
   }
-  const Eigen::Index inputs = model.meta.lidar_bins + kSpeedInputs;
+  const Eigen::Index inputs = obs_dim(model.meta);
   for (size_t i = 0; i < n; ++i) {
     const Eigen::MatrixXf& w = model.W[i];
     const Eigen::Index expected_in = i == 0 ? inputs : model.W[i - 1].rows();
     if (w.rows() < 1 || w.cols() != expected_in) {
-      const std::string why = i == 0 ? " inputs (lidar_bins + 4)"
+      const std::string why = i == 0 ? " inputs (lidar_bins + 4 + lidar_bins per history lag)"
                                      : " inputs (the outputs of layer" + std::to_string(i - 1) + ")";
       bad(source, layer_name(i) + "/W",
           "expected shape [out, " + std::to_string(expected_in) + "]: " +
@@ -208,8 +210,13 @@ void save_actor(const std::string& path, const ActorModel& model) {
   }
   f.write_string("actor/activations", join(model.activations, ","));
   const PolicyMeta& m = model.meta;
-  f.write_string("meta/obs_layout",
-                 m.obs_layout.empty() ? observation_layout(m.lidar_bins) : m.obs_layout);
+  f.write_string("meta/obs_layout", m.obs_layout.empty()
+                                        ? observation_layout(m.lidar_bins, m.obs_history)
+                                        : m.obs_layout);
+  if (!m.obs_history.empty()) {
+    const std::vector<int64_t> lags(m.obs_history.begin(), m.obs_history.end());
+    f.write("meta/obs_history", lags.data(), {lags.size()});
+  }
   f.write_string("meta/action_mapping", action_mapping_text(m.action_mode));
   const int64_t beams = m.lidar_beams;
   const int64_t bins = m.lidar_bins;
@@ -297,6 +304,14 @@ ActorModel load_actor(const std::string& path) {
   }
   m.lidar_beams = read_count(f, "meta/lidar_beams");
   m.lidar_bins = read_count(f, "meta/lidar_bins");
+  if (f.has("meta/obs_history")) {
+    for (int64_t lag : f.read_int64s("meta/obs_history")) {
+      if (lag < 1 || lag > kMaxHistoryLag)
+        bad(path, "meta/obs_history", "lags must be in [1, " + std::to_string(kMaxHistoryLag) +
+                                          "] control steps, got " + std::to_string(lag));
+      m.obs_history.push_back(static_cast<int>(lag));
+    }
+  }
   m.lidar_fov = f.read_double("meta/lidar_fov");
   m.lidar_range_min = f.read_double("meta/lidar_range_min");
   m.lidar_range_max = f.read_double("meta/lidar_range_max");

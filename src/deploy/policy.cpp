@@ -23,7 +23,8 @@ Policy::Policy(ActorModel model) : model_(std::move(model)) {
                            : a == "sigmoid" ? Activation::kSigmoid
                                             : Activation::kLinear);
   }
-  obs_ = Eigen::VectorXf::Zero(model_.meta.lidar_bins + kSpeedInputs);
+  obs_ = Eigen::VectorXf::Zero(deploy::obs_dim(model_.meta));
+  history_ = BinHistory(model_.meta.lidar_bins, model_.meta.obs_history);
   for (const Eigen::VectorXf& b : model_.b) hidden_.push_back(Eigen::VectorXf::Zero(b.size()));
   bins_.assign(static_cast<size_t>(model_.meta.lidar_bins), 0.0f);
 }
@@ -62,6 +63,8 @@ Command Policy::finish(const float* bins, double v_user, double omega_user, doub
   fill_observation(bins, m.lidar_bins, static_cast<float>(m.lidar_range_min),
                    static_cast<float>(m.lidar_range_max), v_user, omega_user, v_chair, omega_chair,
                    m.v_max, m.omega_max, obs_.data());
+  history_.push(obs_.data());
+  history_.write(obs_.data() + m.lidar_bins + kSpeedInputs);
   const Eigen::VectorXf& a = forward();
   Command c;
   map_action(m.action_mode, a[0], a[1], v_user, omega_user, m.v_max, m.omega_max, &c.v_ref,

@@ -87,6 +87,9 @@ WheelchairEnvConfig parse_wheelchair_env(io::MapReader& env, const std::string& 
     io::MapReader r = env.map("observation");
     c.bins = r.get_in<int>("bins", c.bins, 1, 100000);
     if (c.bins > c.lidar->beams) r.fail("bins", "must not exceed lidar.beams");
+    c.history = r.get<std::vector<int>>("history", {});
+    const std::string why = deploy::history_error(c.history);
+    if (!why.empty()) r.fail("history", why);
     r.finish();
   }
   {
@@ -131,6 +134,8 @@ WheelchairEnv::WheelchairEnv(std::shared_ptr<const WheelchairEnvConfig> config)
     sims_.push_back(std::make_unique<sim::Simulation>(w.spec, config_->chair, config_->lidar));
   }
   sim_ = sims_[0].get();
+  history_ = deploy::BinHistory(config_->bins, config_->history);
+  bins_.assign(static_cast<size_t>(config_->bins), 0.0f);
 }
 
 void WheelchairEnv::observation(float* out) const {
@@ -141,6 +146,15 @@ void WheelchairEnv::observation(float* out) const {
              static_cast<float>(l.range_max), out);
   speed_features(v_user_, omega_user_, sim_->v(), sim_->omega(), c.v_max, c.omega_max,
                  out + config_->bins);
+  history_.write(out + config_->bins + kObsExtras);
+}
+
+void WheelchairEnv::record_bins() {
+  if (config_->history.empty()) return;
+  const auto& l = *config_->lidar;
+  lidar_bins(sim_->scan().data(), l.beams, config_->bins, static_cast<float>(l.range_min),
+             static_cast<float>(l.range_max), bins_.data());
+  history_.push(bins_.data());
 }
 
 Vec WheelchairEnv::observation() const {
@@ -175,6 +189,8 @@ Vec WheelchairEnv::reset(uint64_t seed) {
   user_.reset(config_->user, *worlds[world_index_].spec, sim_->pose(), derive_seed(seed, 1),
               c.control_period, c.v_max, c.omega_max);
   steps_ = 0;
+  history_.clear();
+  record_bins();
   user_.command(sim_->pose(), &v_user_, &omega_user_);
   info_ = StepInfo{};
   info_.collision = sim_->collided();
@@ -212,6 +228,7 @@ StepResult WheelchairEnv::step(const Vec& action) {
   const sim::WheelCommands previous_wheels = info_.wheel_commands;
   sim_->step(v_cmd, omega_cmd);
   ++steps_;
+  record_bins();
   StepInfo& in = info_;
   in.collision = sim_->collided();
   in.nearest_distance = sim_->nearest_obstacle_distance();

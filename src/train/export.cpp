@@ -40,6 +40,7 @@ deploy::ActorModel make_actor_model(const nn::Mlp& actor, const RunConfig& confi
   meta.lidar_range_min = wc.lidar->range_min;
   meta.lidar_range_max = wc.lidar->range_max;
   meta.lidar_bins = wc.bins;
+  meta.obs_history = wc.history;
   meta.v_max = wc.chair->v_max;
   meta.omega_max = wc.chair->omega_max;
   meta.control_period = wc.chair->control_period;

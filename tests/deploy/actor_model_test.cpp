@@ -90,6 +90,17 @@ class ActorModelTest : public ::testing::Test {
     ADD_FAILURE() << path << " loaded without error";
     return "";
   }
+  // The message of the InputError `f` throws.
+  template <typename F>
+  static std::string error_of(F f) {
+    try {
+      f();
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    ADD_FAILURE() << "no error";
+    return "";
+  }
 
   fs::path dir_;
   PolicyMeta meta_;
@@ -124,6 +135,37 @@ TEST_F(ActorModelTest, SaveLoadRoundTripIsExact) {
   EXPECT_EQ(back.meta.control_period, 0.1);
   EXPECT_EQ(layer_sizes(back), (std::vector<int>{25, 16, 8, 2}));
   EXPECT_EQ(back.meta.action_mode, ActionMode::kAbsolute);
+}
+
+TEST_F(ActorModelTest, ObservationHistoryRoundTripsAndIsValidated) {
+  PolicyMeta meta = meta_;
+  meta.obs_history = {3, 10};
+  const ActorModel m = random_actor({21 * 3 + 4, 8, 2}, {"relu", "tanh"}, 5, meta);
+  const std::string path = file("history.h5");
+  save_actor(path, m);
+  EXPECT_EQ(H5File::open_read(path).read_int64s("meta/obs_history"), (std::vector<int64_t>{3, 10}));
+  const ActorModel back = load_actor(path);
+  EXPECT_EQ(back.meta.obs_history, (std::vector<int>{3, 10}));
+  EXPECT_EQ(back.meta.obs_layout, "lidar_bins[21],v_user,omega_user,v_chair,omega_chair,"
+                                  "lidar_bins_lag3[21],lidar_bins_lag10[21]");
+  // Without history the dataset is absent (files of earlier versions load unchanged).
+  save_actor(file("plain.h5"), model_);
+  EXPECT_FALSE(H5File::open_read(file("plain.h5")).has("meta/obs_history"));
+  // The input layer must take the lagged bins; lags must be increasing and in range.
+  ActorModel bad = m;
+  bad.meta.obs_history = {3};
+  EXPECT_NE(error_of([&] { validate_actor(bad, "m"); }).find("46 inputs"),
+            std::string::npos);
+  bad = m;
+  bad.meta.obs_history = {10, 3};
+  EXPECT_NE(error_of([&] { validate_actor(bad, "m"); })
+                .find("meta/obs_history: lags must be strictly increasing"),
+            std::string::npos);
+  const std::string msg = load_error(write_raw("lag0.h5", model_, [](H5File& f) {
+    const int64_t lags[1] = {0};
+    f.write("meta/obs_history", lags, {1});
+  }));
+  EXPECT_NE(msg.find("meta/obs_history: lags must be in [1, 1000]"), std::string::npos) << msg;
 }
 
 TEST_F(ActorModelTest, ResidualActionModeRoundTrips) {

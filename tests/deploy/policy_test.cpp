@@ -248,6 +248,58 @@ TEST(Policy, OutputFilterFadesOutCloseToObstacles) {
   EXPECT_DOUBLE_EQ(filter_coefficient(0.8, std::nan(""), 1.0), 0.0);
 }
 
+TEST(Observation, BinHistoryGivesTheBinsOfEarlierPushes) {
+  BinHistory h(2, {1, 3});
+  EXPECT_EQ(h.size(), 4);
+  float out[4];
+  auto push = [&](float x) {
+    const float bins[2] = {x, -x};
+    h.push(bins);
+    h.write(out);
+  };
+  push(1);  // the first push fills every slot
+  EXPECT_EQ(std::vector<float>(out, out + 4), (std::vector<float>{1, -1, 1, -1}));
+  push(2);
+  EXPECT_EQ(std::vector<float>(out, out + 4), (std::vector<float>{1, -1, 1, -1}));
+  push(3);
+  push(4);
+  EXPECT_EQ(std::vector<float>(out, out + 4), (std::vector<float>{3, -3, 1, -1}));
+  push(5);
+  push(6);
+  EXPECT_EQ(std::vector<float>(out, out + 4), (std::vector<float>{5, -5, 3, -3}));
+  h.clear();
+  push(7);
+  EXPECT_EQ(std::vector<float>(out, out + 4), (std::vector<float>{7, -7, 7, -7}));
+  EXPECT_EQ(observation_layout(21, {1, 3}),
+            "lidar_bins[21],v_user,omega_user,v_chair,omega_chair,lidar_bins_lag1[21],"
+            "lidar_bins_lag3[21]");
+  EXPECT_EQ(history_error({1, 3}), "");
+  EXPECT_NE(history_error({3, 3}), "");
+  EXPECT_NE(history_error({0}), "");
+  EXPECT_NE(history_error({1001}), "");
+}
+
+TEST(Policy, HistoryFeedsTheBinsOfEarlierCallsAndRestartsOnReset) {
+  // One linear layer: a2 = the bin 4 of the lag-2 group, a1 = -1 (V = 0).
+  PolicyMeta meta;
+  meta.obs_history = {2};
+  ActorModel m = make_zero_actor({21 * 2 + 4, 2}, {"linear"}, meta);
+  m.b[0][0] = -1.f;
+  m.W[0](1, 25 + 4) = 1.f;
+  Policy p(m);
+  std::vector<float> bins(21, 6.f);
+  auto act = [&](float r) {
+    bins[4] = r;
+    return p.act_bins(bins.data(), 0, 0, 0, 0).omega_ref;
+  };
+  EXPECT_NEAR(act(3.0f), 0.5, 1e-6);  // first call: every lag is this scan (3 / 6)
+  EXPECT_NEAR(act(1.2f), 0.5, 1e-6);
+  EXPECT_NEAR(act(0.6f), 0.5, 1e-6);  // two calls ago: 3.0
+  EXPECT_NEAR(act(0.6f), 0.2, 1e-6);  // 1.2
+  p.reset();
+  EXPECT_NEAR(act(2.4f), 0.4, 1e-6);
+}
+
 TEST(Policy, ActAllocatesNothing) {
   Policy policy(random_actor(kPaperSizes, kPaperActivations, 11));
   std::vector<float> scan(360, 2.f);

@@ -73,6 +73,31 @@ TEST(WheelchairEnv, ObservationLayout) {
   EXPECT_EQ(e.extra_names(), (std::vector<std::string>{"dev_v", "dev_omega"}));
 }
 
+TEST(WheelchairEnv, HistoryAppendsTheBinsOfEarlierSteps) {
+  auto cfg = config_from("env:\n  world: " + maze() +
+                         "\n  lidar: {noise_sigma: 0}\n  observation: {history: [1, 3]}\n");
+  WheelchairEnv e(cfg);
+  EXPECT_EQ(e.obs_dim(), 21 * 3 + 4);
+  std::vector<Vec> seen = {e.reset(3)};
+  auto bins_of = [](const Vec& o) { return Vec(o.head(21)); };
+  // At reset, both lags repeat the first scan (the chair at rest).
+  EXPECT_EQ(Vec(seen[0].segment(25, 21)), bins_of(seen[0]));
+  EXPECT_EQ(Vec(seen[0].segment(46, 21)), bins_of(seen[0]));
+  Vec a(2);
+  a << 0.0f, 0.6f;  // turning: the scan changes every step
+  for (int k = 1; k <= 6; ++k) {
+    const StepResult r = e.step(a);
+    ASSERT_FALSE(r.terminated);
+    seen.push_back(r.obs);
+    EXPECT_EQ(Vec(r.obs.segment(25, 21)), bins_of(seen[k - 1])) << "lag 1 at step " << k;
+    EXPECT_EQ(Vec(r.obs.segment(46, 21)), bins_of(seen[std::max(0, k - 3)])) << "lag 3 at step " << k;
+  }
+  EXPECT_NE(bins_of(seen[6]), bins_of(seen[3]));
+  // A new episode starts its history afresh.
+  const Vec first = e.reset(4);
+  EXPECT_EQ(Vec(first.segment(46, 21)), bins_of(first));
+}
+
 TEST(WheelchairEnv, CollisionEndsTheEpisodeWithMinusKc) {
   auto cfg = config_from("env:\n  world: " + write_wall_world() + "\n  reward: {k_c: 42}\n");
   WheelchairEnv e(cfg);
@@ -293,6 +318,13 @@ TEST(WheelchairEnv, ConfigErrorsNameTheKey) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), "cfg.yaml:3: env.chair.wheel_radius: must be in [0.01, 2], got -1");
+  }
+  try {
+    config_from("env:\n  world: " + maze() + "\n  observation: {history: [3, 2]}\n");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "cfg.yaml:3: env.observation.history: lags must be strictly increasing");
   }
   try {
     config_from("env:\n  world: nowhere.yaml\n");

@@ -13,6 +13,7 @@
 
 #include "cdds/deploy/actor_model.hpp"
 #include "cdds/deploy/policy.hpp"
+#include "cdds/env/wheelchair_env.hpp"
 #include "cdds/rl/td3.hpp"
 #include "cdds/train/checkpoint.hpp"
 #include "cdds/train/run_config.hpp"
@@ -261,6 +262,44 @@ TEST(TrainCli, ExportedActorMatchesTheTrainingSideActor) {
   const auto best = run_cdds("export --run " + out.string() + " --out " + (out / "best.h5").string());
   EXPECT_EQ(best.exit_code, 0) << best.output;
   expect_same_actor(out / "best.h5", out / "best_actor.h5");
+  fs::remove_all(out);
+}
+
+// With observation history, the deployed Policy must keep the same lagged bins as the env did in
+// training: an episode driven by the training-side actor and by the exported Policy side by side
+// gives the same commands at every step (a history mismatch shows after the first lag).
+TEST(TrainCli, ExportedActorWithHistoryDrivesAsInTraining) {
+  const fs::path out = test::fresh_dir("train_history");
+  ASSERT_EQ(run_cdds("train --config configs/smoke.yaml --set env.observation.history=[2,5] --out " +
+                     out.string()).exit_code, 0);
+  const train::RunConfig cfg = train::load_run_config((out / "config.yaml").string(), {});
+  ASSERT_EQ(cfg.obs_dim, 21 * 3 + 4);
+  rl::Td3 td3(cfg.td3, cfg.networks, cfg.obs_dim, cfg.act_dim, 0);
+  train::load_checkpoint((out / "checkpoint.h5").string(), [&](const auto& fn) {
+    fn("", [&](StateVisitor& v) { td3.visit(v); });
+  });
+  deploy::Policy policy = deploy::Policy::load((out / "actor.h5").string());
+  EXPECT_EQ(policy.meta().obs_history, (std::vector<int>{2, 5}));
+  EXPECT_EQ(policy.meta().obs_layout, "lidar_bins[21],v_user,omega_user,v_chair,omega_chair,"
+                                      "lidar_bins_lag2[21],lidar_bins_lag5[21]");
+  env::WheelchairEnv e(cfg.wheelchair);
+  for (uint64_t seed : {1u, 2u}) {
+    Eigen::VectorXf obs = e.reset(seed);
+    policy.reset();
+    int steps = 0;
+    for (; steps < 30; ++steps) {
+      const auto& sim = e.simulation();
+      const deploy::Command c =
+          policy.act_scan(sim.scan().data(), static_cast<int>(sim.scan().size()), obs[21], obs[22],
+                          sim.v(), sim.omega());
+      const env::StepResult r = e.step(td3.act(obs));
+      ASSERT_NEAR(e.info().v_cmd, c.v_ref, 1e-5) << "seed " << seed << " step " << steps;
+      ASSERT_NEAR(e.info().omega_cmd, c.omega_ref, 1e-5) << "seed " << seed << " step " << steps;
+      if (r.terminated || r.truncated) break;
+      obs = r.obs;
+    }
+    EXPECT_GT(steps, 5) << "the episode must outlast the longest lag";
+  }
   fs::remove_all(out);
 }
 

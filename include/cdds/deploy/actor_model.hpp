@@ -34,6 +34,9 @@ struct PolicyMeta {
   double lidar_range_min = 0.05;   // ranges are clipped below (m); default 0.05
   double lidar_range_max = 6.0;    // ranges are clipped above and normalised by it (m); default 6
   int lidar_bins = 21;             // bins (minima over beam groups) fed to the actor; default 21
+  // Lags (control steps) of the lagged bins after the speeds (observation.hpp); strictly
+  // increasing, in [1, kMaxHistoryLag]; meta/obs_history, absent = none (default).
+  std::vector<int> obs_history;
   double v_max = 1.0;              // forward speed limit of Eq. 4 (m/s); default 1
   double omega_max = 1.0;          // rotational speed limit of Eq. 4 (rad/s); default 1
   double control_period = 0.1;     // period the actor was trained to act at (s); default 0.1
@@ -55,11 +58,16 @@ struct PolicyMeta {
 
 // An MLP actor: layer i computes act_i(W[i] * x + b[i]). W[i] is out x in.
 struct ActorModel {
-  std::vector<Eigen::MatrixXf> W;        // per layer, (out_i x in_i); in_0 = lidar_bins + 4
+  std::vector<Eigen::MatrixXf> W;        // per layer, (out_i x in_i); in_0 = obs_dim(meta)
   std::vector<Eigen::VectorXf> b;        // per layer, (out_i); out of the last layer = 2
   std::vector<std::string> activations;  // per layer: "relu", "tanh", "sigmoid" or "linear"
   PolicyMeta meta;
 };
+
+// Entries of the observation the actor takes: lidar_bins + 4 + lidar_bins per history lag.
+inline int obs_dim(const PolicyMeta& m) {
+  return m.lidar_bins * (1 + static_cast<int>(m.obs_history.size())) + kSpeedInputs;
+}
 
 // Layer sizes {in, hidden..., out} of a model (assumes consistent shapes).
 std::vector<int> layer_sizes(const ActorModel& model);

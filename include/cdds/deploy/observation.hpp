@@ -2,13 +2,18 @@
 // library that runs it. Header-only and dependency-free, so that both sides compute the very
 // same numbers (docs/formats.md, "Observation").
 //
-// Observation (lidar_bins + 4 floats):
+// Observation (lidar_bins + 4 floats, + lidar_bins per history lag):
 //   obs[g]        = min over beams i with floor(i * bins / beams) == g of
 //                   clip(range_i, range_min, range_max), divided by range_max      (g < bins)
 //   obs[bins + 0] = v_user / v_max
 //   obs[bins + 1] = omega_user / omega_max
 //   obs[bins + 2] = v_chair / v_max
 //   obs[bins + 3] = omega_chair / omega_max
+// With history lags l_1 < ... < l_k (control steps; meta/obs_history, env.observation.history),
+// k more groups of `bins` entries follow: the obs[0, bins) of l_j steps before, for j = 1..k.
+// Before an episode has l_j steps, the oldest there is stands in (the first, at rest). The
+// 180-degree LiDAR loses a door jamb or a box once it is beside the chair; the lagged bins show
+// the actor where it was.
 // Beam 0 is the rightmost; beam i points at -fov/2 + (i + 0.5) * fov / beams (rad).
 // A beam reading +inf (no return) counts as range_max; a NaN reading is ignored (a bin whose
 // beams are all NaN reads range_max).
@@ -40,16 +45,83 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace cdds::deploy {
 
 // Number of extra observation entries after the LiDAR bins (user command, chair speeds).
 constexpr int kSpeedInputs = 4;
 
-// "lidar_bins[21],v_user,omega_user,v_chair,omega_chair" for bins = 21.
-inline std::string observation_layout(int bins) {
-  return "lidar_bins[" + std::to_string(bins) + "],v_user,omega_user,v_chair,omega_chair";
+// The longest history lag (control steps) an observation may look back.
+constexpr int kMaxHistoryLag = 1000;
+
+// "lidar_bins[21],v_user,omega_user,v_chair,omega_chair" for bins = 21, followed by
+// ",lidar_bins_lag5[21],lidar_bins_lag20[21]" for history lags {5, 20}.
+inline std::string observation_layout(int bins, const std::vector<int>& history = {}) {
+  const std::string n = "[" + std::to_string(bins) + "]";
+  std::string s = "lidar_bins" + n + ",v_user,omega_user,v_chair,omega_chair";
+  for (int lag : history) s += ",lidar_bins_lag" + std::to_string(lag) + n;
+  return s;
 }
+
+// Why `history` is not a valid list of lags (strictly increasing, each in [1, kMaxHistoryLag]);
+// "" if it is.
+inline std::string history_error(const std::vector<int>& history) {
+  for (size_t j = 0; j < history.size(); ++j) {
+    if (history[j] < 1 || history[j] > kMaxHistoryLag)
+      return "lags must be in [1, " + std::to_string(kMaxHistoryLag) + "] control steps, got " +
+             std::to_string(history[j]);
+    if (j > 0 && history[j] <= history[j - 1]) return "lags must be strictly increasing";
+  }
+  return "";
+}
+
+// The normalised LiDAR bins of the last steps, for the history part of the observation. The
+// environment and the deployed Policy both keep one, so that they feed the actor the same numbers.
+class BinHistory {
+ public:
+  BinHistory() = default;
+  // `lags` valid (history_error); none = no history.
+  BinHistory(int bins, std::vector<int> lags)
+      : bins_(bins), lags_(std::move(lags)), depth_(lags_.empty() ? 0 : lags_.back() + 1) {
+    ring_.assign(static_cast<size_t>(depth_) * static_cast<size_t>(bins_), 0.0f);
+  }
+  // Floats write() fills: bins x lags.
+  int size() const { return bins_ * static_cast<int>(lags_.size()); }
+  // A new episode: the next push fills every slot.
+  void clear() { filled_ = false; }
+  // This step's normalised bins (obs[0, bins)).
+  void push(const float* bins) {
+    if (depth_ == 0) return;
+    if (!filled_) {
+      for (int k = 0; k < depth_; ++k) std::copy(bins, bins + bins_, slot(k));
+      head_ = 0;
+      filled_ = true;
+      return;
+    }
+    head_ = (head_ + 1) % depth_;
+    std::copy(bins, bins + bins_, slot(head_));
+  }
+  // For each lag l, the bins pushed l pushes before the last one, into out[0, size()).
+  void write(float* out) const {
+    for (size_t j = 0; j < lags_.size(); ++j) {
+      const float* from = ring_.data() + static_cast<size_t>((head_ - lags_[j] + depth_) % depth_) *
+                                             static_cast<size_t>(bins_);
+      std::copy(from, from + bins_, out + j * static_cast<size_t>(bins_));
+    }
+  }
+
+ private:
+  float* slot(int k) { return ring_.data() + static_cast<size_t>(k) * static_cast<size_t>(bins_); }
+
+  int bins_ = 0;
+  std::vector<int> lags_;
+  int depth_ = 0;  // slots: the longest lag + 1
+  std::vector<float> ring_;
+  int head_ = 0;   // the slot of the last push
+  bool filled_ = false;
+};
 
 // Bins a scan of `beams` ranges (m) into `bins` minima (m), each clipped to [range_min,
 // range_max]. `out` holds `bins` floats. Requires 1 <= bins <= beams.

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cdds/deploy/actor_model.hpp"
+#include "cdds/deploy/observation.hpp"
 
 namespace cdds::deploy {
 
@@ -32,10 +33,13 @@ class Policy {
   // differs from meta().lidar_beams.
   Command act_scan(const float* ranges, int n, double v_user, double omega_user, double v_chair,
                    double omega_chair);
-  // Forgets the output filter's state (a new run).
-  void reset() { has_previous_ = false; }
+  // Forgets the output filter's state and the observation history (a new run).
+  void reset() {
+    has_previous_ = false;
+    history_.clear();
+  }
 
-  // The raw actor output in [-1, 1]^2 for an observation of lidar_bins + 4 entries (see
+  // The raw actor output in [-1, 1]^2 for an observation of obs_dim() entries (see
   // observation.hpp); for tests against the training-side actor. Allocates its result.
   Eigen::VectorXf actor_output(const Eigen::VectorXf& obs) const;
 
@@ -55,7 +59,8 @@ class Policy {
 
   ActorModel model_;
   std::vector<Activation> activations_;  // per layer
-  Eigen::VectorXf obs_;                  // observation scratch (lidar_bins + 4)
+  Eigen::VectorXf obs_;                  // observation scratch (obs_dim)
+  BinHistory history_;                   // the normalised bins of the last steps
   std::vector<Eigen::VectorXf> hidden_;  // per layer output scratch (out_i)
   std::vector<float> bins_;              // binned scan scratch (lidar_bins, m)
   bool has_previous_ = false;            // output filter initialised

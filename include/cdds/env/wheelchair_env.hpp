@@ -31,6 +31,9 @@ struct WheelchairEnvConfig {
   std::shared_ptr<const sim::ChairSpec> chair;  // `chair:` (incl. control_period, substeps)
   std::shared_ptr<const sim::LidarSpec> lidar;  // `lidar:`
   int bins = kLidarBins;                       // `observation.bins`: LiDAR sectors; default 21
+  // `observation.history`: lags (control steps, strictly increasing, each in [1, 1000]) of the
+  // past LiDAR bins appended to the observation (deploy/observation.hpp); default [] = none.
+  std::vector<int> history;
   RewardSpec reward;                           // `reward:`
   UserSpec user;                               // `user:`
   int max_steps = 500;                         // steps before truncation; default 500
@@ -58,7 +61,7 @@ struct WheelchairEnvConfig {
 // Reads the `env:` section of a training config:
 //   {world, world_overrides | worlds, max_steps, output_filter, output_filter_fade_range,
 //    action_mode, arbitration, chair, lidar,
-//    observation: {bins}, reward, user}
+//    observation: {bins, history}, reward, user}
 // with `worlds` a list of {file, weight, overrides}: each episode draws one world with
 // probability weight / sum of weights (from the reset seed, so runs stay reproducible).
 // and calls env.finish(). A relative world path is resolved against the current directory, then
@@ -93,7 +96,9 @@ class WheelchairEnv : public Env {
  public:
   explicit WheelchairEnv(std::shared_ptr<const WheelchairEnvConfig> config);
 
-  int obs_dim() const override { return config_->bins + kObsExtras; }
+  int obs_dim() const override {
+    return config_->bins * (1 + static_cast<int>(config_->history.size())) + kObsExtras;
+  }
   int act_dim() const override { return kActDim; }
   Vec reset(uint64_t seed) override;
   StepResult step(const Vec& action) override;
@@ -123,6 +128,10 @@ class WheelchairEnv : public Env {
   double v_user_ = 0, omega_user_ = 0;  // the user's command for the coming step
   double v_prev_ = 0, omega_prev_ = 0;  // the last filtered actor command, for output_filter
   int steps_ = 0;
+  deploy::BinHistory history_;          // the normalised bins of the last steps
+  std::vector<float> bins_;             // scratch: this step's normalised bins
+  // Pushes the current scan's normalised bins to history_.
+  void record_bins();
 };
 
 }  // namespace cdds::env
