@@ -48,7 +48,7 @@ train:
   buffer_capacity: 1000000
   threads: 1
 evaluation: {every: 25, episodes: 10, final_episodes: 20}
-checkpoint: {every: 50}
+checkpoint: {every: 50, snapshot_every: 50000}   # snapshots/ for tools/select_actor.sh
 deploy:
   output_filter: 0.8             # alpha of the commands' low-pass filter
   output_filter_fade_range: 1.0  # m: the filter fades out below this nearest LiDAR range
