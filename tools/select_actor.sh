@@ -58,16 +58,14 @@ for f in best_actor.h5 actor.h5; do [ -f "$run/$f" ] && actors+=("$run/$f"); don
 [ ${#actors[@]} -gt 0 ] || die "$run: no actor to choose from (no snapshots, best_actor.h5 or actor.h5)"
 
 mkdir -p "$run/select"
-evaluate_one() {
-  local actor=$1 out=$2/select/$(basename "$1" .h5) settings="suite=$3 runs=$4 seed=$5"
-  if [ -f "$out/results.csv" ] && [ "$(cat "$out/settings" 2> /dev/null)" = "$settings" ]; then
-    return 0
-  fi
-  rm -rf "$out"
-  mkdir -p "$out"
-  "$6" eval --controllers cdds --policy "$actor" --suite "$3" --runs "$4" --seed "$5" \
-    --set eval.door_sweep=false --threads 1 --out "$out" > "$out/eval.log" 2>&1 &&
-    echo "$settings" > "$out/settings"
+# shellcheck source=sweep/eval_once.sh
+source "$repo/tools/sweep/eval_once.sh"
+evaluate_one() {  # ACTOR RUN SUITE RUNS SEED CDDS
+  local out
+  out=$2/select/$(basename "$1" .h5)
+  eval_once "$out" "suite=$3 runs=$4 seed=$5" \
+    "$6" eval --controllers cdds --policy "$1" --suite "$3" --runs "$4" --seed "$5" \
+    --set eval.door_sweep=false --threads 1 --out "$out"
 }
 export -f evaluate_one
 printf '%s\n' "${actors[@]}" |

@@ -67,19 +67,18 @@ done < "$dir/jobs.txt"
 [ ${#ok[@]} -gt 0 ] || die "$dir: no finished trial (status ok) to evaluate"
 
 # One trial: export, then evaluate, unless done with these settings already.
-evaluate_one() {
-  local trial=$1 out=$1/eval_$2 settings="which=$2 runs=$3 suite=$4 widths=$5"
-  if [ -f "$out/results.csv" ] && [ "$(cat "$out/settings" 2> /dev/null)" = "$settings" ]; then
-    return 0
-  fi
-  rm -rf "$out"
-  mkdir -p "$out"
-  "$6" export --run "$trial" --which "$2" --out "$out/actor.h5" > /dev/null &&
-    "$6" eval --controllers cdds --policy "$out/actor.h5" --suite "$4" --runs "$3" \
-      --widths "$5" --threads 1 --out "$out" > "$out/eval.log" 2>&1 &&
-    echo "$settings" > "$out/settings"
+# shellcheck source=sweep/eval_once.sh
+source "$repo/tools/sweep/eval_once.sh"
+export_and_evaluate() {  # TRIAL WHICH RUNS SUITE WIDTHS CDDS OUT
+  "$6" export --run "$1" --which "$2" --out "$7/actor.h5" &&
+    "$6" eval --controllers cdds --policy "$7/actor.h5" --suite "$4" --runs "$3" \
+      --widths "$5" --threads 1 --out "$7"
 }
-export -f evaluate_one
+evaluate_one() {
+  eval_once "$1/eval_$2" "which=$2 runs=$3 suite=$4 widths=$5" \
+    export_and_evaluate "$@" "$1/eval_$2"
+}
+export -f export_and_evaluate evaluate_one
 printf "$dir/trials/%s\n" "${ok[@]}" |
   parallel --will-cite --jobs "$jobs" --halt never \
     evaluate_one {} "$which" "$runs" "$suite" "$widths" "$cdds" ||
