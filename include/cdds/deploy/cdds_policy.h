@@ -29,9 +29,9 @@ cdds_policy* cdds_policy_load(const char* path, char* err, size_t err_len);
 /* One control step, called once per control period. bins_or_scan holds n floats: either the
  * lidar_bins bin minima (n == lidar_bins) or a raw scan (n == lidar_beams), beam 0 on the right.
  * Applies the actor (with the lagged bins of earlier calls when the file has meta/obs_history),
- * then the output filter and the authority arbitration stored in the file. Writes the speed references
- * (m/s, rad/s) and returns 0; returns -1 (and writes nothing) if an argument is NULL or n matches
- * neither count. */
+ * then the output filter and the authority arbitration stored in the file. Writes the speed
+ * references (m/s, rad/s) and returns 0; returns -1 (and writes nothing) if an argument is NULL
+ * or n matches neither count. */
 int cdds_policy_act(cdds_policy* policy, const float* bins_or_scan, int n, float v_user,
                     float omega_user, float v_chair, float omega_chair, float* v_ref,
                     float* omega_ref);

@@ -11,9 +11,9 @@
 //   obs[bins + 3] = omega_chair / omega_max
 // With history lags l_1 < ... < l_k (control steps; meta/obs_history, env.observation.history),
 // k more groups of `bins` entries follow: the obs[0, bins) of l_j steps before, for j = 1..k.
-// Before an episode has l_j steps, the oldest there is stands in (the first, at rest). The
-// 180-degree LiDAR loses a door jamb or a box once it is beside the chair; the lagged bins show
-// the actor where it was.
+// Before an episode has l_j steps, the oldest there is stands in (the first, at rest). Meant for
+// what leaves the 180-degree view while the chair's sides can still hit it (a door jamb beside
+// the chair); docs/training.md, "Fifth pass", has what it did.
 // Beam 0 is the rightmost; beam i points at -fov/2 + (i + 0.5) * fov / beams (rad).
 // A beam reading +inf (no return) counts as range_max; a NaN reading is ignored (a bin whose
 // beams are all NaN reads range_max).
