@@ -136,21 +136,18 @@ WheelchairEnv::WheelchairEnv(std::shared_ptr<const WheelchairEnvConfig> config)
   sim_ = sims_[0].get();
   history_ = deploy::BinHistory(config_->bins, config_->history);
   bins_.assign(static_cast<size_t>(config_->bins), 0.0f);
+  record_bins();  // observation() before the first reset sees the idle scan, as before
 }
 
 void WheelchairEnv::observation(float* out) const {
-  const auto& l = *config_->lidar;
   const auto& c = *config_->chair;
-  const auto& scan = sim_->scan();
-  lidar_bins(scan.data(), l.beams, config_->bins, static_cast<float>(l.range_min),
-             static_cast<float>(l.range_max), out);
+  std::copy(bins_.begin(), bins_.end(), out);
   speed_features(v_user_, omega_user_, sim_->v(), sim_->omega(), c.v_max, c.omega_max,
                  out + config_->bins);
   history_.write(out + config_->bins + kObsExtras);
 }
 
 void WheelchairEnv::record_bins() {
-  if (config_->history.empty()) return;
   const auto& l = *config_->lidar;
   lidar_bins(sim_->scan().data(), l.beams, config_->bins, static_cast<float>(l.range_min),
              static_cast<float>(l.range_max), bins_.data());

@@ -66,7 +66,7 @@ struct ActorModel {
 
 // Entries of the observation the actor takes: lidar_bins + 4 + lidar_bins per history lag.
 inline int obs_dim(const PolicyMeta& m) {
-  return m.lidar_bins * (1 + static_cast<int>(m.obs_history.size())) + kSpeedInputs;
+  return observation_size(m.lidar_bins, m.obs_history.size());
 }
 
 // Layer sizes {in, hidden..., out} of a model (assumes consistent shapes).

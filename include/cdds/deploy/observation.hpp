@@ -65,6 +65,12 @@ inline std::string observation_layout(int bins, const std::vector<int>& history 
   return s;
 }
 
+// Entries of an observation with `bins` LiDAR bins and `lags` history lags: bins + 4 + bins per
+// lag.
+inline int observation_size(int bins, size_t lags) {
+  return bins * (1 + static_cast<int>(lags)) + kSpeedInputs;
+}
+
 // Why `history` is not a valid list of lags (strictly increasing, each in [1, kMaxHistoryLag]);
 // "" if it is.
 inline std::string history_error(const std::vector<int>& history) {

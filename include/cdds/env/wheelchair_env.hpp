@@ -97,7 +97,7 @@ class WheelchairEnv : public Env {
   explicit WheelchairEnv(std::shared_ptr<const WheelchairEnvConfig> config);
 
   int obs_dim() const override {
-    return config_->bins * (1 + static_cast<int>(config_->history.size())) + kObsExtras;
+    return deploy::observation_size(config_->bins, config_->history.size());
   }
   int act_dim() const override { return kActDim; }
   Vec reset(uint64_t seed) override;
@@ -129,8 +129,8 @@ class WheelchairEnv : public Env {
   double v_prev_ = 0, omega_prev_ = 0;  // the last filtered actor command, for output_filter
   int steps_ = 0;
   deploy::BinHistory history_;          // the normalised bins of the last steps
-  std::vector<float> bins_;             // scratch: this step's normalised bins
-  // Pushes the current scan's normalised bins to history_.
+  std::vector<float> bins_;             // the current scan's normalised bins (obs[0, bins))
+  // Bins the current scan into bins_ (once per reset or step) and pushes it to history_.
   void record_bins();
 };
 
