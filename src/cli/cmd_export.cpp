@@ -55,12 +55,39 @@ std::pair<double, double> parse_arbitration(const std::string& text) {
   return *p;
 }
 
+// "HORIZON:MARGIN[:MEMORY]" (s, m, m) within the guard's ranges, or "off".
+deploy::GuardSpec parse_guard(const std::string& text) {
+  deploy::GuardSpec g;
+  if (text == "off") return g;
+  const auto fail = [&] {
+    return InputError("--guard: expected HORIZON:MARGIN[:MEMORY] with 0 < HORIZON <= 10 s, "
+                      "0 <= MARGIN <= 1 m and 0 <= MEMORY <= 20 m, or off; got \"" + text + "\"");
+  };
+  std::optional<std::pair<double, double>> p;
+  const size_t second = text.find(':', text.find(':') + 1);
+  if (text.find(':') != std::string::npos && second != std::string::npos) {
+    p = parse_pair(text.substr(0, second));
+    const auto memory = parse_number(text.substr(second + 1));
+    if (!memory) throw fail();
+    g.memory = *memory;
+  } else {
+    p = parse_pair(text);
+  }
+  if (!p) throw fail();
+  g.horizon = p->first;
+  g.margin = p->second;
+  if (!(g.horizon > 0 && g.horizon <= 10 && g.margin >= 0 && g.margin <= 1 && g.memory >= 0 &&
+        g.memory <= 20))
+    throw fail();
+  return g;
+}
+
 }  // namespace
 
 void register_export(CLI::App& app) {
   struct Options {
     std::string run, out, which = "best";
-    std::string output_filter, arbitration;
+    std::string output_filter, arbitration, guard;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("export", "Export a run's actor for deployment (actor.h5)");
@@ -77,6 +104,9 @@ void register_export(CLI::App& app) {
   cmd->add_option("--arbitration", opt->arbitration,
                   "FULL:FREE (m) or off: the authority arbitration of the exported actor, instead "
                   "of the training's env.arbitration");
+  cmd->add_option("--guard", opt->guard,
+                  "HORIZON:MARGIN[:MEMORY] (s, m, m) or off: the footprint guard of the exported "
+                  "actor (docs/formats.md, \"Guard\"), instead of the config's deploy.guard");
   cmd->callback([opt] {
     train::DeployConfig o;
     if (!opt->output_filter.empty()) {
@@ -85,6 +115,7 @@ void register_export(CLI::App& app) {
       o.output_filter_fade_range = f.second;
     }
     if (!opt->arbitration.empty()) o.arbitration = parse_arbitration(opt->arbitration);
+    if (!opt->guard.empty()) o.guard = parse_guard(opt->guard);
     train::export_run(opt->run, opt->out, opt->which, CDDS_GIT_REVISION, o);
     std::printf("wrote %s (%s actor of %s)\n", opt->out.c_str(), opt->which.c_str(), opt->run.c_str());
   });

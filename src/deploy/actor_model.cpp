@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <map>
 #include <sstream>
+#include <utility>
 
 #include "cdds/deploy/observation.hpp"
 #include "cdds/io/h5_file.hpp"
@@ -105,6 +106,32 @@ void validate_meta(const PolicyMeta& m, const std::string& source) {
     bad(source, "meta/arbitration_full_range",
         "must be in [0, arbitration_free_range = " + number(m.arbitration_free_range) +
             ") m, got " + number(m.arbitration_full_range));
+  }
+  const GuardSpec& g = m.guard;
+  if (!(g.horizon >= 0 && g.horizon <= 10)) {
+    bad(source, "meta/guard_horizon", "must be in [0, 10] s (0 = off), got " + number(g.horizon));
+  }
+  if (!(g.margin >= 0 && g.margin <= 1)) {
+    bad(source, "meta/guard_margin", "must be in [0, 1] m, got " + number(g.margin));
+  }
+  if (!(g.memory >= 0 && g.memory <= 20)) {
+    bad(source, "meta/guard_memory", "must be in [0, 20] m, got " + number(g.memory));
+  }
+  const ChairModel& ch = m.chair;
+  const std::pair<const char*, double> positive[] = {
+      {"meta/chair_length", ch.length},        {"meta/chair_width", ch.width},
+      {"meta/wheel_radius", ch.wheel_radius},  {"meta/wheel_half_track", ch.half_track},
+      {"meta/wheel_accel_max", ch.wheel_accel_max},
+      {"meta/wheel_speed_max", ch.wheel_speed_max}};
+  for (const auto& [name, value] : positive) {
+    if (!(value > 0 && value < 1000)) bad(source, name, "must be in (0, 1000), got " + number(value));
+  }
+  if (!(ch.motor_tau >= 0 && ch.motor_tau < 100)) {
+    bad(source, "meta/motor_tau", "must be in [0, 100) s, got " + number(ch.motor_tau));
+  }
+  if (!(std::abs(ch.lidar_x) < 100 && std::abs(ch.lidar_y) < 100)) {
+    bad(source, "meta/lidar_mount_x", "the mount must be finite and within 100 m of O, got (" +
+                                          number(ch.lidar_x) + ", " + number(ch.lidar_y) + ")");
   }
   const std::string history = history_error(m.obs_history);
   if (!history.empty()) bad(source, "meta/obs_history", history);
@@ -232,6 +259,18 @@ void save_actor(const std::string& path, const ActorModel& model) {
   f.write("meta/output_filter_fade_range", &m.output_filter_fade_range, {});
   f.write("meta/arbitration_full_range", &m.arbitration_full_range, {});
   f.write("meta/arbitration_free_range", &m.arbitration_free_range, {});
+  f.write("meta/guard_horizon", &m.guard.horizon, {});
+  f.write("meta/guard_margin", &m.guard.margin, {});
+  f.write("meta/guard_memory", &m.guard.memory, {});
+  f.write("meta/chair_length", &m.chair.length, {});
+  f.write("meta/chair_width", &m.chair.width, {});
+  f.write("meta/lidar_mount_x", &m.chair.lidar_x, {});
+  f.write("meta/lidar_mount_y", &m.chair.lidar_y, {});
+  f.write("meta/motor_tau", &m.chair.motor_tau, {});
+  f.write("meta/wheel_radius", &m.chair.wheel_radius, {});
+  f.write("meta/wheel_half_track", &m.chair.half_track, {});
+  f.write("meta/wheel_accel_max", &m.chair.wheel_accel_max, {});
+  f.write("meta/wheel_speed_max", &m.chair.wheel_speed_max, {});
   f.write_string("meta/config_hash", m.config_hash);
   f.write_string("meta/git_revision", m.git_revision);
   f.set_attribute("", "format", kActorFormat);
@@ -330,6 +369,18 @@ ActorModel load_actor(const std::string& path) {
   }
   if (f.has("meta/arbitration_full_range")) {
     m.arbitration_full_range = f.read_double("meta/arbitration_full_range");
+  }
+  const std::pair<const char*, double*> optional[] = {
+      {"meta/guard_horizon", &m.guard.horizon},   {"meta/guard_margin", &m.guard.margin},
+      {"meta/guard_memory", &m.guard.memory},     {"meta/chair_length", &m.chair.length},
+      {"meta/chair_width", &m.chair.width},       {"meta/lidar_mount_x", &m.chair.lidar_x},
+      {"meta/lidar_mount_y", &m.chair.lidar_y},   {"meta/motor_tau", &m.chair.motor_tau},
+      {"meta/wheel_radius", &m.chair.wheel_radius},
+      {"meta/wheel_half_track", &m.chair.half_track},
+      {"meta/wheel_accel_max", &m.chair.wheel_accel_max},
+      {"meta/wheel_speed_max", &m.chair.wheel_speed_max}};
+  for (const auto& [name, value] : optional) {
+    if (f.has(name)) *value = f.read_double(name);
   }
   m.config_hash = f.read_string("meta/config_hash");
   m.git_revision = f.read_string("meta/git_revision");

@@ -52,10 +52,11 @@ int cdds_policy_act(cdds_policy* policy, const float* bins_or_scan, int n, float
   }
   cdds::deploy::Policy& p = policy->policy;
   cdds::deploy::Command c;
-  if (n == p.meta().lidar_bins) {
-    c = p.act_bins(bins_or_scan, v_user, omega_user, v_chair, omega_chair);
-  } else if (n == p.meta().lidar_beams) {
+  const bool guarded = p.meta().guard.horizon > 0;  // the guard needs the raw scan
+  if (n == p.meta().lidar_beams) {
     c = p.act_scan(bins_or_scan, n, v_user, omega_user, v_chair, omega_chair);
+  } else if (n == p.meta().lidar_bins && !guarded) {
+    c = p.act_bins(bins_or_scan, v_user, omega_user, v_chair, omega_chair);
   } else {
     return -1;
   }

@@ -27,6 +27,10 @@ Policy::Policy(ActorModel model) : model_(std::move(model)) {
   history_ = BinHistory(model_.meta.lidar_bins, model_.meta.obs_history);
   for (const Eigen::VectorXf& b : model_.b) hidden_.push_back(Eigen::VectorXf::Zero(b.size()));
   bins_.assign(static_cast<size_t>(model_.meta.lidar_bins), 0.0f);
+  const PolicyMeta& m = model_.meta;
+  guard_ = FootprintGuard(m.guard, m.chair,
+                          {m.lidar_beams, m.lidar_fov, m.lidar_range_max, m.control_period,
+                           m.v_max, m.omega_max});
 }
 
 Policy Policy::load(const std::string& path) { return Policy(load_actor(path)); }
@@ -88,6 +92,10 @@ Command Policy::finish(const float* bins, double v_user, double omega_user, doub
 
 Command Policy::act_bins(const float* bins, double v_user, double omega_user, double v_chair,
                          double omega_chair) {
+  if (guard_.enabled()) {
+    throw InputError("act_bins: this policy has a footprint guard (meta/guard_horizon > 0), "
+                     "which needs the raw scan: use act_scan");
+  }
   return finish(bins, v_user, omega_user, v_chair, omega_chair);
 }
 
@@ -100,7 +108,10 @@ Command Policy::act_scan(const float* ranges, int n, double v_user, double omega
   }
   bin_scan(ranges, n, m.lidar_bins, static_cast<float>(m.lidar_range_min),
            static_cast<float>(m.lidar_range_max), bins_.data());
-  return finish(bins_.data(), v_user, omega_user, v_chair, omega_chair);
+  Command c = finish(bins_.data(), v_user, omega_user, v_chair, omega_chair);
+  guard_.observe(ranges, v_chair, omega_chair);
+  guarded_ = guard_.apply(&c.v_ref, &c.omega_ref);
+  return c;
 }
 
 }  // namespace cdds::deploy

@@ -168,6 +168,45 @@ TEST_F(ActorModelTest, ObservationHistoryRoundTripsAndIsValidated) {
   EXPECT_NE(msg.find("meta/obs_history: lags must be in [1, 1000]"), std::string::npos) << msg;
 }
 
+TEST_F(ActorModelTest, GuardAndChairRoundTripAndAreValidated) {
+  ActorModel m = model_;
+  m.meta.guard = {0.2, 0.04, 1.5};
+  m.meta.chair.length = 1.2;
+  m.meta.chair.half_track = 0.3;
+  m.meta.chair.wheel_accel_max = 5;
+  const std::string path = file("guard.h5");
+  save_actor(path, m);
+  EXPECT_EQ(H5File::open_read(path).read_double("meta/guard_horizon"), 0.2);
+  const ActorModel back = load_actor(path);
+  EXPECT_EQ(back.meta.guard.horizon, 0.2);
+  EXPECT_EQ(back.meta.guard.margin, 0.04);
+  EXPECT_EQ(back.meta.guard.memory, 1.5);
+  EXPECT_EQ(back.meta.chair.length, 1.2);
+  EXPECT_EQ(back.meta.chair.half_track, 0.3);
+  EXPECT_EQ(back.meta.chair.wheel_accel_max, 5);
+  // Files of earlier versions have no guard.
+  const ActorModel old = load_actor(write_raw("noguard.h5", model_));
+  EXPECT_EQ(old.meta.guard.horizon, 0.0);
+  EXPECT_EQ(old.meta.chair.width, 0.7);
+  ActorModel bad = m;
+  bad.meta.guard.horizon = -1;
+  EXPECT_NE(error_of([&] { validate_actor(bad, "m"); }).find("meta/guard_horizon"),
+            std::string::npos);
+  bad = m;
+  bad.meta.guard.memory = 30;
+  EXPECT_NE(error_of([&] { validate_actor(bad, "m"); }).find("meta/guard_memory"),
+            std::string::npos);
+  bad = m;
+  bad.meta.chair.wheel_radius = 0;
+  EXPECT_NE(error_of([&] { validate_actor(bad, "m"); }).find("meta/wheel_radius"),
+            std::string::npos);
+  const std::string msg = load_error(write_raw("badguard.h5", model_, [](H5File& f) {
+    const double margin = 2;
+    f.write("meta/guard_margin", &margin, {});
+  }));
+  EXPECT_NE(msg.find("meta/guard_margin: must be in [0, 1] m"), std::string::npos) << msg;
+}
+
 TEST_F(ActorModelTest, ResidualActionModeRoundTrips) {
   const std::string path = file("residual.h5");
   ActorModel m = model_;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -90,6 +91,32 @@ TEST_F(CApiTest, LoadFailureGivesNullAndAMessage) {
 
 TEST_F(CApiTest, MisuseIsReportedNotFatal) {
   EXPECT_EQ(cdds_example_misuse(path_.c_str()), 5);
+}
+
+TEST_F(CApiTest, AGuardedFileTakesRawScansOnlyAndGuardsAsPolicyDoes) {
+  model_.meta.guard = {0.1, 0.03, 2.0};
+  save_actor(path_, model_);
+  char err[128];
+  cdds_policy* p = cdds_policy_load(path_.c_str(), err, sizeof err);
+  ASSERT_NE(p, nullptr) << err;
+  Policy policy(model_);
+  // A wall 12 cm ahead of the LiDAR (on the footprint's front edge); the chair at 0.8 m/s.
+  std::vector<float> scan(360);
+  for (int i = 0; i < 360; ++i) {
+    const double a = -3.14159265358979 / 2 + (i + 0.5) * 3.14159265358979 / 360;
+    scan[size_t(i)] = std::cos(a) > 0.05 ? static_cast<float>(0.12 / std::cos(a)) : 6.f;
+  }
+  float v = -1, w = -1;
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(cdds_policy_act(p, scan.data(), 360, 0.8f, 0.3f, 0.8f, 0.0f, &v, &w), 0);
+    const Command c = policy.act_scan(scan.data(), 360, 0.8f, 0.3f, 0.8f, 0.0f);
+    EXPECT_FLOAT_EQ(v, static_cast<float>(c.v_ref)) << "step " << k;
+    EXPECT_FLOAT_EQ(w, static_cast<float>(c.omega_ref)) << "step " << k;
+  }
+  EXPECT_TRUE(policy.guarded());
+  std::vector<float> bins(21, 1.f);
+  EXPECT_EQ(cdds_policy_act(p, bins.data(), 21, 0.5f, 0.f, 0.f, 0.f, &v, &w), -1);
+  cdds_policy_free(p);
 }
 
 TEST_F(CApiTest, AccessorsReportTheMetadata) {

@@ -315,6 +315,44 @@ TEST(Policy, ActAllocatesNothing) {
   EXPECT_TRUE(std::isfinite(sink));
 }
 
+TEST(Policy, TheGuardOfTheMetaStopsBeforeAWallAndNeedsTheRawScan) {
+  // A residual zero actor passes the user's command through; the user drives at a wall 10 cm
+  // ahead of the footprint's front edge (the LiDAR is on that edge, so beam i reads
+  // 0.1 / cos(angle) up to 2 m, nothing beyond).
+  PolicyMeta meta;
+  meta.action_mode = ActionMode::kResidual;
+  ActorModel model = make_zero_actor({25, 8, 2}, {"relu", "linear"}, meta);
+  std::vector<float> scan(360);
+  for (int i = 0; i < 360; ++i) {
+    const double a = -kPi / 2 + (i + 0.5) * kPi / 360;
+    scan[static_cast<size_t>(i)] = std::cos(a) > 0.05 ? static_cast<float>(0.1 / std::cos(a)) : 6.f;
+  }
+  Policy plain(model);
+  EXPECT_NEAR(plain.act_scan(scan.data(), 360, 0.8, 0.0, 0.0, 0.0).v_ref, 0.8, 1e-9);
+  EXPECT_FALSE(plain.guarded());
+  model.meta.guard = {0.1, 0.03, 2.0};
+  Policy guarded(model);
+  // At rest, one period at 0.8 m/s and braking stays clear of it; at 0.8 m/s already, no.
+  EXPECT_NEAR(guarded.act_scan(scan.data(), 360, 0.8, 0.0, 0.0, 0.0).v_ref, 0.8, 1e-9);
+  EXPECT_FALSE(guarded.guarded());
+  const Command c = guarded.act_scan(scan.data(), 360, 0.8, 0.0, 0.8, 0.0);
+  EXPECT_TRUE(guarded.guarded());
+  EXPECT_LT(c.v_ref, 0.8);
+  std::vector<float> bins(21, 2.f);
+  EXPECT_THROW(guarded.act_bins(bins.data(), 0.3, 0, 0, 0), cdds::InputError);
+  // Away from the wall the joystick passes.
+  std::vector<float> open(360, 6.f);
+  guarded.reset();
+  EXPECT_NEAR(guarded.act_scan(open.data(), 360, 0.8, 0.2, 0.0, 0.0).v_ref, 0.8, 1e-9);
+  EXPECT_FALSE(guarded.guarded());
+  // It allocates nothing either, in front of the wall.
+  const long before = g_allocations.load();
+  double sink = 0;
+  for (int i = 0; i < 50; ++i) sink += guarded.act_scan(scan.data(), 360, 0.8, 0.5, 0.1, 0).v_ref;
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_TRUE(std::isfinite(sink));
+}
+
 TEST(Policy, LoadRunsTheSavedActor) {
   const fs::path path =
       fs::temp_directory_path() / ("cdds_policy_test_" + std::to_string(::getpid()) + ".h5");

@@ -105,6 +105,41 @@ TEST(EvalCli, BrsHitsTheWallAndVfhDoesNot) {
   }
 }
 
+TEST(EvalCli, TheFootprintGuardKeepsAJoystickPassThroughOffTheWalls) {
+  // A residual zero actor drives as brs; with a guard in its file it must not hit anything,
+  // where the bare pass-through does: a wall straight ahead, and door_open's jambs.
+  const fs::path tmp = fresh_dir("guard");
+  cdds::deploy::PolicyMeta meta;
+  meta.action_mode = cdds::deploy::ActionMode::kResidual;
+  const fs::path follow = tmp / "follow.h5", guarded = tmp / "guarded.h5";
+  cdds::deploy::save_actor(follow.string(),
+                           cdds::deploy::make_zero_actor({25, 8, 2}, {"relu", "linear"}, meta));
+  meta.guard = {0.1, 0.03, 2.0};
+  cdds::deploy::save_actor(guarded.string(),
+                           cdds::deploy::make_zero_actor({25, 8, 2}, {"relu", "linear"}, meta));
+  for (const std::string world : {"tests/eval/data/wall_ahead.yaml", "worlds/eval/door_open.yaml"}) {
+    const fs::path out = tmp / fs::path(world).stem();
+    const Result r = run_cdds("eval --controllers follow,guarded --policy follow=" +
+                                  follow.string() + " --policy guarded=" + guarded.string() +
+                                  " --world " + kSource + "/" + world +
+                                  " --runs 4 --set eval.door_sweep=false --out " + out.string(),
+                              tmp);
+    ASSERT_EQ(r.code, 0) << r.err;
+    int follow_hits = 0, guarded_hits = 0, guarded_rows = 0;
+    for (const std::string& row : lines(slurp(out / "results.csv"))) {
+      const bool hit = row.find(",collision,") != std::string::npos;
+      if (row.rfind("follow,", 0) == 0) follow_hits += hit;
+      if (row.rfind("guarded,", 0) == 0) {
+        ++guarded_rows;
+        guarded_hits += hit;
+      }
+    }
+    EXPECT_EQ(guarded_rows, 4) << world;
+    EXPECT_GE(follow_hits, 1) << world;
+    EXPECT_EQ(guarded_hits, 0) << world;
+  }
+}
+
 TEST(EvalCli, BadInputIsAOneLineErrorWithExitCode2) {
   const fs::path tmp = fresh_dir("bad");
   Result r = run_cdds("eval --controllers brs --world " + kSource +

@@ -65,6 +65,14 @@ TEST(RunConfig, DeploySectionDefaultsToTheEnvAndIsValidated) {
       << error_of(kBase + "deploy:\n  arbitration: {full_range: 2}\n");
   EXPECT_NE(error_of(kBase + "deploy: {filter: 0.5}\n").find("deploy.filter: unknown key"),
             std::string::npos);
+  EXPECT_FALSE(c.deploy.guard);
+  c = parse(kBase + "deploy: {guard: {margin: 0.04}}\n");
+  ASSERT_TRUE(c.deploy.guard);
+  EXPECT_DOUBLE_EQ(c.deploy.guard->horizon, 0.1);  // the section's defaults
+  EXPECT_DOUBLE_EQ(c.deploy.guard->margin, 0.04);
+  EXPECT_DOUBLE_EQ(c.deploy.guard->memory, 2.0);
+  EXPECT_EQ(error_of(kBase + "deploy: {guard: {memory: -1}}\n"),
+            "cfg.yaml:3: deploy.guard.memory: must be in [0, 20], got -1");
 }
 
 TEST(RunConfig, OverridesAreValidatedTheSameWay) {

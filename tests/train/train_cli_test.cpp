@@ -406,8 +406,22 @@ TEST(TrainCli, ExportCarriesTheArbitration) {
   EXPECT_DOUBLE_EQ(exported.meta.arbitration_full_range, 0.5);
   EXPECT_DOUBLE_EQ(exported.meta.arbitration_free_range, 1.0);
   EXPECT_DOUBLE_EQ(exported.meta.output_filter_alpha, 0.0);  // as trained
+  // And a footprint guard, with the chair it models taken from the config.
+  r = run_cdds("export --run " + out.string() + " --out " + b.string() + " --guard 0.2:0.04");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  exported = deploy::load_actor(b.string());
+  EXPECT_DOUBLE_EQ(exported.meta.guard.horizon, 0.2);
+  EXPECT_DOUBLE_EQ(exported.meta.guard.margin, 0.04);
+  EXPECT_DOUBLE_EQ(exported.meta.guard.memory, 2.0);  // the default
+  EXPECT_DOUBLE_EQ(exported.meta.chair.length, 1.1);
+  EXPECT_DOUBLE_EQ(exported.meta.chair.half_track, 0.325);
+  r = run_cdds("export --run " + out.string() + " --out " + b.string() + " --guard 0.1:0.03:1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_DOUBLE_EQ(deploy::load_actor(b.string()).meta.guard.memory, 1.0);
   for (const char* bad : {"--arbitration 1:0.5", "--arbitration 1", "--output-filter 1",
-                          "--output-filter 0.5:-1", "--output-filter 0.5:x"}) {
+                          "--output-filter 0.5:-1", "--output-filter 0.5:x", "--guard 0:0.05",
+                          "--guard 0.3", "--guard 0.3:2", "--guard 0.3:0.05:99",
+                          "--guard 0.3:0.05:x"}) {
     r = run_cdds("export --run " + out.string() + " --out " + c.string() + " " + bad);
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.output;
     EXPECT_NE(r.output.find(std::string(bad).substr(0, std::string(bad).find(' '))),

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cdds/core/error.hpp"
+#include "cdds/deploy/footprint_guard.hpp"
 #include "cdds/deploy/observation.hpp"
 
 namespace cdds::deploy {
@@ -52,6 +53,13 @@ struct PolicyMeta {
   // which the user's command passes through. 0 <= full < free; default free = 0 = off.
   double arbitration_full_range = 0.0;
   double arbitration_free_range = 0.0;
+  // The footprint guard (footprint_guard.hpp), applied last: meta/guard_horizon (0 = off, the
+  // default; files without it have none), meta/guard_margin, meta/guard_memory.
+  GuardSpec guard;
+  // The chair as the guard models it: meta/chair_length, chair_width, lidar_mount_x,
+  // lidar_mount_y, wheel_radius, wheel_half_track, motor_tau, wheel_accel_max, wheel_speed_max
+  // (absent = the defaults).
+  ChairModel chair;
   std::string config_hash;         // hash of the resolved training config; default ""
   std::string git_revision;        // cdds revision that trained the actor; default ""
 };

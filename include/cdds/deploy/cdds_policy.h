@@ -29,14 +29,17 @@ cdds_policy* cdds_policy_load(const char* path, char* err, size_t err_len);
 /* One control step, called once per control period. bins_or_scan holds n floats: either the
  * lidar_bins bin minima (n == lidar_bins) or a raw scan (n == lidar_beams), beam 0 on the right.
  * Applies the actor (with the lagged bins of earlier calls when the file has meta/obs_history),
- * then the output filter and the authority arbitration stored in the file. Writes the speed
- * references (m/s, rad/s) and returns 0; returns -1 (and writes nothing) if an argument is NULL
- * or n matches neither count. */
+ * then the output filter, the authority arbitration and the footprint guard stored in the
+ * file. Writes the speed references (m/s, rad/s) and returns 0; returns -1 (and writes nothing)
+ * if an argument is NULL or n matches neither count. A file with a guard (meta/guard_horizon >
+ * 0) takes raw scans only (it remembers the scan's points): bins return -1. v_chair and
+ * omega_chair are the measured speeds; the guard's odometry integrates them. */
 int cdds_policy_act(cdds_policy* policy, const float* bins_or_scan, int n, float v_user,
                     float omega_user, float v_chair, float omega_chair, float* v_ref,
                     float* omega_ref);
 
-/* Forgets the output filter's state and the observation history (start of a new run). */
+/* Forgets the output filter's state, the observation history and the guard's memory (start of
+ * a new run). */
 void cdds_policy_reset(cdds_policy* policy);
 
 /* The counts cdds_policy_act accepts for n, and the speed limits (m/s, rad/s). */

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cdds/deploy/actor_model.hpp"
+#include "cdds/deploy/footprint_guard.hpp"
 #include "cdds/deploy/observation.hpp"
 
 namespace cdds::deploy {
@@ -26,18 +27,24 @@ class Policy {
   static Policy load(const std::string& path);
 
   // `bins`: lidar_bins minima (m); speeds in m/s and rad/s. Applies the output filter and the
-  // authority arbitration of the model's meta (observation.hpp).
+  // authority arbitration of the model's meta (observation.hpp). InputError if the model has a
+  // footprint guard, which needs the raw scan (act_scan).
   Command act_bins(const float* bins, double v_user, double omega_user, double v_chair,
                    double omega_chair);
   // `ranges`: a raw scan of n = lidar_beams ranges (m), beam 0 on the right. InputError if n
-  // differs from meta().lidar_beams.
+  // differs from meta().lidar_beams. After the filter and the arbitration, applies the footprint
+  // guard of the meta if it has one (footprint_guard.hpp).
   Command act_scan(const float* ranges, int n, double v_user, double omega_user, double v_chair,
                    double omega_chair);
-  // Forgets the output filter's state and the observation history (a new run).
+  // Forgets the output filter's state, the observation history and the guard's memory (a new
+  // run).
   void reset() {
     has_previous_ = false;
     history_.clear();
+    guard_.clear();
   }
+  // Whether the guard changed the last act_scan's command.
+  bool guarded() const { return guarded_; }
 
   // The raw actor output in [-1, 1]^2 for an observation of obs_dim() entries (see
   // observation.hpp); for tests against the training-side actor. Allocates its result.
@@ -61,6 +68,8 @@ class Policy {
   std::vector<Activation> activations_;  // per layer
   Eigen::VectorXf obs_;                  // observation scratch (obs_dim)
   BinHistory history_;                   // the normalised bins of the last steps
+  FootprintGuard guard_;                 // off unless meta.guard.horizon > 0
+  bool guarded_ = false;                 // the guard changed the last command
   std::vector<Eigen::VectorXf> hidden_;  // per layer output scratch (out_i)
   std::vector<float> bins_;              // binned scan scratch (lidar_bins, m)
   bool has_previous_ = false;            // output filter initialised

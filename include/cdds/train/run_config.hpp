@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "cdds/deploy/footprint_guard.hpp"
 #include "cdds/env/env.hpp"
 #include "cdds/env/wheelchair_env.hpp"
 #include "cdds/io/yaml_reader.hpp"
@@ -50,12 +51,15 @@ struct LoggingConfig {
 
 // `deploy:` what the exported actor (actor.h5, best_actor.h5, cdds export) does with its
 // commands, when it differs from training: the output filter and the authority arbitration of
-// cdds/deploy/observation.hpp. Training ignores this section. Each item defaults to the env's.
+// cdds/deploy/observation.hpp, and the footprint guard of cdds/deploy/footprint_guard.hpp.
+// Training ignores this section. Each item defaults to the env's (the guard to none).
 struct DeployConfig {
   std::optional<double> output_filter;             // alpha in [0, 1); default env.output_filter
   std::optional<double> output_filter_fade_range;  // m, >= 0; default env.output_filter_fade_range
   // {full_range, free_range} (m), {0, 0} = off; default env.arbitration
   std::optional<std::pair<double, double>> arbitration;
+  // `guard: {horizon, margin, memory}` (s, m, m; deploy/footprint_guard.hpp); default none
+  std::optional<deploy::GuardSpec> guard;
 };
 
 enum class EnvType { kWheelchair, kPendulum };

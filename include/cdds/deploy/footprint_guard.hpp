@@ -1,0 +1,136 @@
+// A safety guard on the final speed command. It remembers the LiDAR's points (moved by
+// odometry from the measured speeds, so that a door jamb beside or behind the chair, out of the
+// 180-degree view, is still known), predicts the footprint's motion under a command, and
+// replaces a command that would bring the footprint closer than a margin to a point by the
+// nearest one that does not. Part of the exported policy (meta/guard_*), so that cdds_policy and
+// `cdds eval` apply the very same guard; docs/formats.md, "Footprint guard".
+//
+// Per step (FootprintGuard::observe, then FootprintGuard::apply):
+//  1. Odometry: the pose moves along the arc of the mean of the previous and the current
+//     measured speeds over one control period.
+//  2. The scan's returns (ranges below range_max; the minimum of each group of beams spanning
+//     at most 1 degree) join the remembered points, in the odometry frame. A remembered point
+//     is forgotten once it is more than `memory` metres from O, or when this scan sees
+//     through it (it lies in the field of view and the beam toward it reads 5 cm or more
+//     beyond it, or no return). One point is kept per 1 cm cell, the newest. So what has
+//     left the view stays known however long the chair stands or turns on the spot, and what
+//     has moved away is cleared once seen again.
+//  3. The points within reach (the footprint's half diagonal + the farthest the prediction can
+//     take O + margin) are moved into the current chair frame.
+//  4. A command (v, omega) is predicted as held for `horizon` seconds and then braked to a stop
+//     (command (0, 0)): each wheel's speed approaches its reference as the simulator's motors
+//     do (first-order lag, acceleration and speed limits), starting from the measured speeds.
+//     Its clearance is the least distance of a point to the footprint (a rectangle centred on
+//     O) along the way. A command that passes leaves a way to stop, so the next step has one.
+//  5. With c0 the clearance at rest now, the command is kept if its clearance is at least
+//     min(margin, max(c0 / 2, min(c0, 1 cm))): the margin, or inside it half of what there
+//     is, never below 1 cm (or below c0 if closer still). Otherwise the guard takes the first
+//     of a grid of candidates (v' in {1, 3/4, 1/2, 1/4, 0} x v; omega' the command's or one
+//     of 11 values in [-omega_max, omega_max]), in order of their distance
+//     ((v' - v) / v_max)^2 + ((omega' - omega) / omega_max)^2, that keeps that clearance, and
+//     stops (0, 0) when none does.
+// Everything is allocated at construction; observe and apply allocate nothing.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace cdds::deploy {
+
+// The horizon (s) a `deploy.guard` section defaults to: one control period, the least that
+// keeps a way to stop (docs/training.md, "Sixth pass").
+constexpr double kGuardHorizon = 0.1;
+
+// The guard's settings (config `deploy.guard`, cdds export --guard). Immutable.
+struct GuardSpec {
+  // s, how long a command is predicted as held before braking, in [0, 10]; 0 = off (default)
+  double horizon = 0.0;
+  double margin = 0.03;  // m, the clearance kept around the footprint, in [0, 1]; default 0.03
+  // m, how far from O remembered scan points are kept, in [0, 20]; 0 = the current scan only;
+  // default 2
+  double memory = 2.0;
+};
+
+// What the guard needs to know of the chair (exported from the config's chair and lidar): its
+// footprint and the motor model of sim::ChairSpec, per wheel.
+struct ChairModel {
+  double length = 1.1;            // m, footprint length (centred on O); default 1.1
+  double width = 0.7;             // m, footprint width; default 0.7
+  double lidar_x = 0.55;          // m, LiDAR mount ahead of O; default 0.55
+  double lidar_y = 0.0;           // m, LiDAR mount left of O; default 0
+  double wheel_radius = 0.27;     // m, drive wheel radius R; default 0.27
+  double half_track = 0.325;      // m, wheel <-> O distance d; default 0.325
+  double motor_tau = 0.15;        // s, first-order lag of each wheel (0 = none); default 0.15
+  double wheel_accel_max = 6.0;   // rad/s^2, wheel acceleration limit; default 6
+  double wheel_speed_max = 6.0;   // rad/s, wheel speed limit; default 6
+};
+
+// The LiDAR and control facts the guard uses (from PolicyMeta).
+struct GuardContext {
+  int beams = 360;               // beams of a scan
+  double fov = 3.14159265358979323846;  // rad, centred ahead; beam 0 on the right
+  double range_max = 6.0;        // m; a range at or above it is no return
+  double control_period = 0.1;   // s, time between two observe() calls
+  double v_max = 1.0;            // m/s
+  double omega_max = 1.0;        // rad/s
+};
+
+class FootprintGuard {
+ public:
+  FootprintGuard() = default;  // off
+  FootprintGuard(const GuardSpec& spec, const ChairModel& chair, const GuardContext& context);
+
+  bool enabled() const { return spec_.horizon > 0; }
+  // A new run: forgets the odometry, the points and the speeds.
+  void clear();
+  // This step's scan (`beams` ranges, m) and measured speeds (m/s, rad/s).
+  void observe(const float* ranges, double v_chair, double omega_chair);
+  // Replaces (*v, *omega) (m/s, rad/s) by the guarded command; returns true if it changed it.
+  bool apply(double* v, double* omega) const;
+
+  // The least distance (m) of a remembered point to the footprint while the chair follows (v,
+  // omega) for the horizon and then brakes; stops early once below `floor`. +inf without points.
+  double predicted_clearance(double v, double omega, double floor = -1) const;
+  // The same at rest, now.
+  double clearance_now() const;
+  // Points within reach (remembered or in this scan), in the current chair frame.
+  int points() const { return static_cast<int>(work_x_.size()); }
+  // Points remembered, within `memory` of O.
+  int remembered() const { return static_cast<int>(map_x_.size()); }
+  // The odometry pose (m, m, rad) in the frame of the run's first observe().
+  double odom_x() const { return x_; }
+  double odom_y() const { return y_; }
+  double odom_theta() const { return theta_; }
+
+ private:
+  struct Pose {
+    double x, y, c, s;  // m, m, cos and sin of the heading; current chair frame
+  };
+  // Least point-to-footprint distance of the working points for a footprint at (px, py, pth)
+  // of the current frame.
+  double footprint_clearance(double px, double py, double pth, double floor) const;
+  // Fills path_ with the footprint's poses under (v, omega) (held, then braking); returns how
+  // many.
+  int predict(double v, double omega) const;
+
+  // Adds an odometry-frame point to next_ unless its 1 cm cell has one already this step.
+  void keep(double x, double y);
+
+  GuardSpec spec_;
+  ChairModel chair_;
+  GuardContext ctx_;
+  int stride_ = 1;                      // beams per stored point
+  double reach_ = 0;                    // m, points farther from O than this are ignored
+  std::vector<double> map_x_, map_y_;   // remembered points, odometry frame (kMaxPoints)
+  std::vector<double> next_x_, next_y_;  // the map being built this step
+  std::vector<uint64_t> table_keys_;    // the 1 cm de-duplication's hash table: cell keys
+  std::vector<uint64_t> table_stamp_;   // and the observe() call that wrote each
+  uint64_t stamp_ = 0;
+  std::vector<float> work_x_, work_y_;  // points within reach, current chair frame
+  mutable std::vector<Pose> path_;      // prediction scratch (kMaxSamples)
+  double x_ = 0, y_ = 0, theta_ = 0;    // odometry pose
+  bool has_speeds_ = false;
+  double v_ = 0, omega_ = 0;            // the last measured speeds
+};
+
+}  // namespace cdds::deploy

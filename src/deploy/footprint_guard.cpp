@@ -1,0 +1,295 @@
+#include "cdds/deploy/footprint_guard.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace cdds::deploy {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kPointSpacing = kPi / 180;  // rad, widest beam group of one stored point
+constexpr double kCell = 0.01;               // m, de-duplication cell
+constexpr double kFloor = 0.01;              // m, but no command brings it closer than this
+constexpr double kSeeThrough = 0.05;         // m, a beam this much beyond a point clears it
+constexpr size_t kMaxPoints = 16384;         // points remembered at most (the newest kept)
+// The footprint may move at most this fraction of the margin between two prediction samples.
+constexpr double kSampleFraction = 0.5;
+constexpr int kMaxSamples = 1000;  // prediction samples at most
+constexpr int kMinPerPeriod = 4;   // prediction steps per control period, at least
+constexpr int kMaxPerPeriod = 20;  // and at most
+constexpr double kStopped = 1e-3;        // rad/s: a wheel speed the prediction counts as stopped
+
+// Moves the pose (x, y, theta) along the arc of constant (v, omega) for dt seconds.
+void integrate(double v, double omega, double dt, double* x, double* y, double* theta) {
+  const double dth = omega * dt;
+  if (std::abs(dth) < 1e-9) {
+    *x += v * dt * std::cos(*theta);
+    *y += v * dt * std::sin(*theta);
+  } else {
+    const double r = v / omega;
+    *x += r * (std::sin(*theta + dth) - std::sin(*theta));
+    *y -= r * (std::cos(*theta + dth) - std::cos(*theta));
+  }
+  *theta += dth;
+}
+
+// One wheel's next speed (rad/s) under the motor model: first-order lag toward the reference,
+// the change limited to accel * dt, the speed to [-speed_max, speed_max].
+double respond(double w, double reference, const ChairModel& c, double dt) {
+  const double next =
+      c.motor_tau > 0 ? reference + (w - reference) * std::exp(-dt / c.motor_tau) : reference;
+  const double limit = c.wheel_accel_max * dt;
+  const double moved = w + std::min(std::max(next - w, -limit), limit);
+  return std::min(std::max(moved, -c.wheel_speed_max), c.wheel_speed_max);
+}
+
+}  // namespace
+
+FootprintGuard::FootprintGuard(const GuardSpec& spec, const ChairModel& chair,
+                               const GuardContext& context)
+    : spec_(spec), chair_(chair), ctx_(context) {
+  if (!enabled()) return;
+  stride_ = std::max(1, static_cast<int>(std::floor(kPointSpacing * ctx_.beams / ctx_.fov)));
+  // The farthest the prediction can take O: full speed for the horizon and the lag, then
+  // braking at the acceleration limit.
+  const double v = ctx_.v_max;
+  reach_ = std::hypot(chair_.length / 2, chair_.width / 2) + v * (spec_.horizon + chair_.motor_tau) +
+           v * v / (2 * chair_.wheel_accel_max * chair_.wheel_radius) + spec_.margin;
+  for (std::vector<double>* b : {&map_x_, &map_y_, &next_x_, &next_y_}) b->reserve(kMaxPoints);
+  table_keys_.assign(2 * kMaxPoints, 0);  // at most half full
+  table_stamp_.assign(2 * kMaxPoints, 0);
+  path_.assign(static_cast<size_t>(kMaxSamples), Pose{});
+  work_x_.reserve(kMaxPoints);
+  work_y_.reserve(kMaxPoints);
+}
+
+void FootprintGuard::clear() {
+  map_x_.clear();
+  map_y_.clear();
+  x_ = y_ = theta_ = 0;
+  has_speeds_ = false;
+  v_ = omega_ = 0;
+  work_x_.clear();
+  work_y_.clear();
+}
+
+void FootprintGuard::keep(double x, double y) {
+  if (next_x_.size() >= kMaxPoints) return;
+  const uint64_t key =
+      (static_cast<uint64_t>(static_cast<int64_t>(std::floor(x / kCell)) + (int64_t{1} << 30))
+       << 32) |
+      (static_cast<uint64_t>(static_cast<int64_t>(std::floor(y / kCell)) + (int64_t{1} << 30)) &
+       0xffffffffULL);
+  const size_t mask = table_keys_.size() - 1;
+  size_t h = static_cast<size_t>((key * 0x9E3779B97F4A7C15ULL) >> 17) & mask;
+  while (table_stamp_[h] == stamp_ && table_keys_[h] != key) h = (h + 1) & mask;
+  if (table_stamp_[h] == stamp_) return;  // the cell has a (newer) point already
+  table_stamp_[h] = stamp_;
+  table_keys_[h] = key;
+  next_x_.push_back(x);
+  next_y_.push_back(y);
+}
+
+void FootprintGuard::observe(const float* ranges, double v_chair, double omega_chair) {
+  if (!enabled()) return;
+  if (has_speeds_) {
+    integrate((v_ + v_chair) / 2, (omega_ + omega_chair) / 2, ctx_.control_period, &x_, &y_,
+              &theta_);
+  }
+  v_ = v_chair;
+  omega_ = omega_chair;
+  has_speeds_ = true;
+  const double c = std::cos(theta_), s = std::sin(theta_);
+  ++stamp_;
+  next_x_.clear();
+  next_y_.clear();
+
+  // This scan's returns first: they win their cells.
+  for (int first = 0; first < ctx_.beams; first += stride_) {
+    int best = -1;
+    for (int i = first; i < std::min(first + stride_, ctx_.beams); ++i) {
+      const float r = ranges[i];
+      if (!(r < ctx_.range_max)) continue;  // no return, +inf or NaN
+      if (best < 0 || r < ranges[best]) best = i;
+    }
+    if (best < 0) continue;
+    const double a = -ctx_.fov / 2 + (best + 0.5) * ctx_.fov / ctx_.beams;
+    const double px = chair_.lidar_x + ranges[best] * std::cos(a);
+    const double py = chair_.lidar_y + ranges[best] * std::sin(a);
+    keep(x_ + c * px - s * py, y_ + s * px + c * py);
+  }
+  // Then the remembered points this scan neither moved out of memory nor saw through.
+  const double memory2 = spec_.memory * spec_.memory;
+  for (size_t i = 0; i < map_x_.size(); ++i) {
+    const double dx = map_x_[i] - x_, dy = map_y_[i] - y_;
+    const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
+    if (lx * lx + ly * ly > memory2) continue;
+    const double bx = lx - chair_.lidar_x, by = ly - chair_.lidar_y;
+    const double bearing = std::atan2(by, bx);
+    if (std::abs(bearing) < ctx_.fov / 2) {
+      const int beam = std::min(
+          ctx_.beams - 1, static_cast<int>((bearing + ctx_.fov / 2) / ctx_.fov * ctx_.beams));
+      const float r = ranges[beam];
+      if (!std::isnan(r) && (!(r < ctx_.range_max) || r > std::hypot(bx, by) + kSeeThrough))
+        continue;
+    }
+    keep(map_x_[i], map_y_[i]);
+  }
+  map_x_.swap(next_x_);
+  map_y_.swap(next_y_);
+
+  // The points within reach, in the current chair frame.
+  work_x_.clear();
+  work_y_.clear();
+  const double reach2 = reach_ * reach_;
+  for (size_t i = 0; i < map_x_.size(); ++i) {
+    const double dx = map_x_[i] - x_, dy = map_y_[i] - y_;
+    const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
+    if (lx * lx + ly * ly > reach2) continue;
+    work_x_.push_back(static_cast<float>(lx));
+    work_y_.push_back(static_cast<float>(ly));
+  }
+}
+
+double FootprintGuard::footprint_clearance(double px, double py, double pth, double floor) const {
+  const double c = std::cos(pth), s = std::sin(pth);
+  const double hl = chair_.length / 2, hw = chair_.width / 2;
+  double best2 = std::numeric_limits<double>::infinity();
+  const double floor2 = floor > 0 ? floor * floor : -1;
+  for (size_t i = 0; i < work_x_.size(); ++i) {
+    const double dx = work_x_[i] - px, dy = work_y_[i] - py;
+    const double ex = std::max(std::abs(c * dx + s * dy) - hl, 0.0);
+    const double ey = std::max(std::abs(-s * dx + c * dy) - hw, 0.0);
+    const double d2 = ex * ex + ey * ey;
+    if (d2 < best2) {
+      best2 = d2;
+      if (best2 < floor2) break;
+    }
+  }
+  return std::sqrt(best2);
+}
+
+double FootprintGuard::clearance_now() const { return footprint_clearance(0, 0, 0, -1); }
+
+int FootprintGuard::predict(double v, double omega) const {
+  const double half_diag = std::hypot(chair_.length / 2, chair_.width / 2);
+  // Fast enough sampling: the footprint moves at most kSampleFraction * margin per sample.
+  const double speed = std::max(std::abs(v), std::abs(v_)) +
+                       std::max(std::abs(omega), std::abs(omega_)) * half_diag;
+  const double step = std::max(kSampleFraction * std::max(spec_.margin, 0.01), 1e-3);
+  // Whole fractions of the control period, at least 4 (the simulator's sub-steps by default).
+  const int per_period = std::min(
+      kMaxPerPeriod,
+      std::max(kMinPerPeriod, static_cast<int>(std::ceil(speed * ctx_.control_period / step))));
+  const double dt = ctx_.control_period / per_period;
+  const int hold_steps = static_cast<int>(std::ceil(spec_.horizon / dt - 1e-9));
+  const ChairModel& c = chair_;
+  // Wheel speeds (rad/s) from (V, Omega): w_R = (V + Omega d) / R, w_L = (V - Omega d) / R.
+  double right = (v_ + omega_ * c.half_track) / c.wheel_radius;
+  double left = (v_ - omega_ * c.half_track) / c.wheel_radius;
+  const double hold_right = std::min(std::max((v + omega * c.half_track) / c.wheel_radius,
+                                              -c.wheel_speed_max), c.wheel_speed_max);
+  const double hold_left = std::min(std::max((v - omega * c.half_track) / c.wheel_radius,
+                                             -c.wheel_speed_max), c.wheel_speed_max);
+  double x = 0, y = 0, th = 0;
+  int n = 0;
+  for (int k = 0; k < kMaxSamples; ++k) {
+    const bool holding = k < hold_steps;  // then braking: command (0, 0)
+    if (!holding && std::abs(right) < kStopped && std::abs(left) < kStopped) break;
+    const double nr = respond(right, holding ? hold_right : 0.0, c, dt);
+    const double nl = respond(left, holding ? hold_left : 0.0, c, dt);
+    const double mean_v = (nr + right + nl + left) * c.wheel_radius / 4;
+    const double mean_w = (nr + right - nl - left) * c.wheel_radius / (4 * c.half_track);
+    integrate(mean_v, mean_w, dt, &x, &y, &th);
+    right = nr;
+    left = nl;
+    path_[static_cast<size_t>(n++)] = {x, y, std::cos(th), std::sin(th)};
+  }
+  return n;
+}
+
+double FootprintGuard::predicted_clearance(double v, double omega, double floor) const {
+  if (work_x_.empty()) return std::numeric_limits<double>::infinity();
+  const int n = predict(v, omega);
+  if (n == 0) return std::numeric_limits<double>::infinity();
+  // With a floor, only points that can come within it of a footprint on the path matter: those
+  // within half diagonal + floor of the path's bounding box.
+  double lo_x = 0, hi_x = 0, lo_y = 0, hi_y = 0;
+  for (int k = 0; k < n; ++k) {
+    const Pose& p = path_[static_cast<size_t>(k)];
+    lo_x = std::min(lo_x, p.x);
+    hi_x = std::max(hi_x, p.x);
+    lo_y = std::min(lo_y, p.y);
+    hi_y = std::max(hi_y, p.y);
+  }
+  const double pad = std::hypot(chair_.length / 2, chair_.width / 2) + floor;
+  const double hl = chair_.length / 2, hw = chair_.width / 2;
+  const double floor2 = floor > 0 ? floor * floor : -1;
+  double best2 = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < work_x_.size(); ++i) {
+    const double px = work_x_[i], py = work_y_[i];
+    if (floor > 0 && (px < lo_x - pad || px > hi_x + pad || py < lo_y - pad || py > hi_y + pad))
+      continue;
+    for (int k = 0; k < n; ++k) {
+      const Pose& p = path_[static_cast<size_t>(k)];
+      const double dx = px - p.x, dy = py - p.y;
+      const double ex = std::max(std::abs(p.c * dx + p.s * dy) - hl, 0.0);
+      const double ey = std::max(std::abs(-p.s * dx + p.c * dy) - hw, 0.0);
+      best2 = std::min(best2, ex * ex + ey * ey);
+    }
+    if (best2 < floor2) break;
+  }
+  return std::sqrt(best2);
+}
+
+bool FootprintGuard::apply(double* v, double* omega) const {
+  if (!enabled() || work_x_.empty()) return false;
+  // Keep the margin; inside it, keep half the clearance there is, and never come closer than
+  // kFloor (or than now, if closer already).
+  const double now = clearance_now();
+  const double need = std::min(spec_.margin, std::max(now / 2, std::min(now, kFloor)));
+  if (predicted_clearance(*v, *omega, need) >= need) return false;
+
+  constexpr std::array<double, 5> kScales = {1.0, 0.75, 0.5, 0.25, 0.0};
+  constexpr int kTurns = 11;
+  struct Candidate {
+    double cost, v, omega;
+    int order;  // ties keep the grid's order
+  };
+  std::array<Candidate, kScales.size() * (kTurns + 1)> candidates{};
+  size_t n = 0;
+  for (double scale : kScales) {
+    if (scale < 1 && *v == 0) break;  // every scale of a stop is the same
+    for (int t = 0; t <= kTurns; ++t) {
+      const double o = t == kTurns ? *omega
+                                   : ctx_.omega_max * (-1.0 + 2.0 * t / (kTurns - 1));
+      if (scale == 1 && o == *omega) continue;  // the command itself, which failed
+      const double dv = (scale * *v - *v) / ctx_.v_max, dw = (o - *omega) / ctx_.omega_max;
+      candidates[n] = {dv * dv + dw * dw, scale * *v, o, static_cast<int>(n)};
+      ++n;
+    }
+  }
+  std::sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(n),
+            [](const Candidate& a, const Candidate& b) {
+              return a.cost < b.cost || (a.cost == b.cost && a.order < b.order);
+            });
+  const Candidate* chosen = nullptr;
+  for (size_t i = 0; i < n && chosen == nullptr; ++i) {
+    if (predicted_clearance(candidates[i].v, candidates[i].omega, need) >= need)
+      chosen = &candidates[i];
+  }
+  if (chosen == nullptr) {  // none keeps the clearance: the emergency stop
+    *v = 0;
+    *omega = 0;
+    return true;
+  }
+  const Candidate& best = *chosen;
+  *v = best.v;
+  *omega = best.omega;
+  return true;
+}
+
+}  // namespace cdds::deploy

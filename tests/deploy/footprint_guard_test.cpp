@@ -1,0 +1,199 @@
+#include "cdds/deploy/footprint_guard.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+using namespace cdds::deploy;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Segment {
+  double x0, y0, x1, y1;  // m, world frame
+};
+
+// A noise-free scan of `segments` from a chair at (x, y, theta): the ray of each beam from the
+// LiDAR mount to the nearest segment, range_max where it hits none.
+std::vector<float> scan_of(const std::vector<Segment>& segments, double x, double y, double theta,
+                           const ChairModel& chair = {}, const GuardContext& ctx = {}) {
+  const double ox = x + chair.lidar_x * std::cos(theta) - chair.lidar_y * std::sin(theta);
+  const double oy = y + chair.lidar_x * std::sin(theta) + chair.lidar_y * std::cos(theta);
+  std::vector<float> ranges(static_cast<size_t>(ctx.beams));
+  for (int i = 0; i < ctx.beams; ++i) {
+    const double a = theta - ctx.fov / 2 + (i + 0.5) * ctx.fov / ctx.beams;
+    const double dx = std::cos(a), dy = std::sin(a);
+    double best = ctx.range_max;
+    for (const Segment& s : segments) {
+      const double ex = s.x1 - s.x0, ey = s.y1 - s.y0;
+      const double den = dx * ey - dy * ex;
+      if (std::abs(den) < 1e-12) continue;
+      const double t = ((s.x0 - ox) * ey - (s.y0 - oy) * ex) / den;  // along the ray
+      const double u = ((s.x0 - ox) * dy - (s.y0 - oy) * dx) / den;  // along the segment
+      if (t > 0 && u >= 0 && u <= 1) best = std::min(best, t);
+    }
+    ranges[static_cast<size_t>(i)] = static_cast<float>(best);
+  }
+  return ranges;
+}
+
+FootprintGuard make_guard(double horizon = 0.3, double margin = 0.05, double memory = 2.0) {
+  GuardSpec spec;
+  spec.horizon = horizon;
+  spec.margin = margin;
+  spec.memory = memory;
+  return FootprintGuard(spec, ChairModel{}, GuardContext{});
+}
+
+// A wall across the way, `gap` m ahead of the footprint's front edge (x = 0.55).
+std::vector<Segment> wall_ahead(double gap) { return {{0.55 + gap, -3, 0.55 + gap, 3}}; }
+
+// A wall to the left of the chair's way along +x, 5 cm from its left side, from x = 0.9 to 1.5:
+// ahead when the chair starts at the origin, beside it once it has driven 1.2 m.
+const std::vector<Segment> kSideWall = {{0.9, 0.40, 1.5, 0.40}};
+
+// Drives the guard's chair along +x at `v` for `steps` control periods (the world's scans, the
+// speeds measured as v).
+void drive(FootprintGuard& g, const std::vector<Segment>& world, double v, int steps) {
+  for (int k = 0; k < steps; ++k) {
+    const double x = v * 0.1 * k;
+    g.observe(scan_of(world, x, 0, 0).data(), v, 0);
+  }
+}
+
+TEST(FootprintGuard, OffByDefaultAndWithoutPointsLeavesTheCommand) {
+  FootprintGuard off;
+  EXPECT_FALSE(off.enabled());
+  double v = 1, w = 1;
+  EXPECT_FALSE(off.apply(&v, &w));
+  EXPECT_EQ(v, 1);
+  EXPECT_EQ(w, 1);
+
+  FootprintGuard g = make_guard();
+  const std::vector<float> empty(360, 6.0f);  // no returns at all
+  g.observe(empty.data(), 0, 0);
+  EXPECT_EQ(g.points(), 0);
+  EXPECT_FALSE(g.apply(&v, &w));
+  EXPECT_EQ(v, 1);
+}
+
+TEST(FootprintGuard, FarWallsLeaveTheCommand) {
+  FootprintGuard g = make_guard();
+  g.observe(scan_of(wall_ahead(1.5), 0, 0, 0).data(), 0.5, 0);
+  EXPECT_EQ(g.points(), 0);  // beyond reach: 2.05 m from O (reach 1.46 m)
+  g.observe(scan_of(wall_ahead(0.5), 0, 0, 0).data(), 0.5, 0);
+  EXPECT_GT(g.points(), 0);
+  double v = 0.5, w = 0.3;
+  EXPECT_FALSE(g.apply(&v, &w));  // stops in time from 0.5 m/s, 0.5 m ahead
+  EXPECT_EQ(v, 0.5);
+  EXPECT_EQ(w, 0.3);
+}
+
+TEST(FootprintGuard, SlowsDownBeforeAWallAheadAndTheResultKeepsTheMargin) {
+  FootprintGuard g = make_guard();
+  g.observe(scan_of(wall_ahead(0.25), 0, 0, 0).data(), 0.5, 0);
+  EXPECT_NEAR(g.clearance_now(), 0.25, 0.01);
+  EXPECT_LT(g.predicted_clearance(1.0, 0), 0.05);  // full speed would hit it
+  double v = 1.0, w = 0.0;
+  EXPECT_TRUE(g.apply(&v, &w));
+  EXPECT_LT(v, 1.0);
+  EXPECT_GE(g.predicted_clearance(v, w), 0.05);
+  // Already moving at 0.5 m/s, it cannot stop within 5 cm of a wall 6 cm ahead whatever it
+  // asks: it stops.
+  g.observe(scan_of(wall_ahead(0.06), 0, 0, 0).data(), 0.5, 0);
+  v = 0.8;
+  w = 0.5;
+  EXPECT_TRUE(g.apply(&v, &w));
+  EXPECT_EQ(v, 0.0);
+  EXPECT_EQ(w, 0.0);
+}
+
+TEST(FootprintGuard, RemembersAWallThatHasLeftTheLidarsView) {
+  FootprintGuard g = make_guard();
+  FootprintGuard blind = make_guard(0.3, 0.05, 0.0);  // the current scan only
+  drive(g, kSideWall, 0.5, 25);
+  drive(blind, kSideWall, 0.5, 25);
+  // 24 control periods at 0.5 m/s: 1.2 m along x, by odometry.
+  EXPECT_NEAR(g.odom_x(), 1.2, 1e-6);
+  EXPECT_NEAR(g.odom_y(), 0.0, 1e-9);
+  // The wall is now beside the chair's left side (x in [-0.3, 0.3]), behind the LiDAR.
+  EXPECT_NEAR(g.clearance_now(), 0.05, 0.01);
+  EXPECT_EQ(blind.points(), 0);
+  // Turning left swings the side into it: the guard turns less; the blind one cannot know.
+  double v = 0.5, w = 1.0;
+  EXPECT_TRUE(g.apply(&v, &w));
+  EXPECT_LT(w, 1.0);
+  EXPECT_GE(g.predicted_clearance(v, w), 0.025);
+  double bv = 0.5, bw = 1.0;
+  EXPECT_FALSE(blind.apply(&bv, &bw));
+  // Turning right swings the rear half of the side into it; driving straight on passes.
+  v = 0.5;
+  w = -0.5;
+  EXPECT_TRUE(g.apply(&v, &w));
+  v = 0.5;
+  w = 0.0;
+  EXPECT_FALSE(g.apply(&v, &w));
+}
+
+TEST(FootprintGuard, StandingStillForgetsNothingAndClearForgetsEverything) {
+  FootprintGuard g = make_guard();
+  drive(g, kSideWall, 0.5, 25);
+  const int points = g.points();
+  for (int k = 0; k < 600; ++k) {  // a minute at rest, the wall still out of view
+    g.observe(scan_of(kSideWall, 1.2, 0, 0).data(), 0, 0);
+  }
+  EXPECT_EQ(g.points(), points);
+  double v = 0.0, w = 1.0;
+  EXPECT_TRUE(g.apply(&v, &w));
+  g.clear();
+  EXPECT_EQ(g.points(), 0);
+  EXPECT_EQ(g.odom_x(), 0.0);
+}
+
+TEST(FootprintGuard, ForgetsWhatIsFartherThanTheMemoryRadius) {
+  FootprintGuard g = make_guard();  // memory 2 m
+  drive(g, kSideWall, 0.5, 25);
+  EXPECT_GT(g.remembered(), 0);
+  // Driving on to x = 4.3: the wall (x <= 1.5) is 2.8 m or more behind O.
+  for (int k = 25; k < 87; ++k) g.observe(scan_of(kSideWall, 0.05 * k, 0, 0).data(), 0.5, 0);
+  EXPECT_NEAR(g.odom_x(), 4.3, 1e-6);
+  EXPECT_EQ(g.remembered(), 0);
+}
+
+TEST(FootprintGuard, ForgetsWhatTheLidarSeesThrough) {
+  // A box 0.15 m ahead, then gone (someone walked away): the next scan sees through its place.
+  const std::vector<Segment> box = {{0.70, -0.2, 0.70, 0.2}};
+  FootprintGuard g = make_guard();
+  g.observe(scan_of(box, 0, 0, 0).data(), 0, 0);
+  EXPECT_GT(g.remembered(), 0);
+  double v = 1.0, w = 0.0;
+  EXPECT_TRUE(g.apply(&v, &w));
+  g.observe(scan_of({}, 0, 0, 0).data(), 0, 0);
+  EXPECT_EQ(g.remembered(), 0);
+  v = 1.0;
+  EXPECT_FALSE(g.apply(&v, &w));
+  // A point behind another obstacle (the beam stops short of it) is kept.
+  const std::vector<Segment> far = {{1.25, -0.1, 1.25, 0.1}};
+  g.observe(scan_of(far, 0, 0, 0).data(), 0, 0);
+  const int seen = g.remembered();
+  g.observe(scan_of({{0.85, -0.5, 0.85, 0.5}, far[0]}, 0, 0, 0).data(), 0, 0);
+  EXPECT_GT(g.remembered(), seen);  // the far points and the new near ones
+}
+
+TEST(FootprintGuard, OdometryFollowsAnArc) {
+  FootprintGuard g = make_guard();
+  const std::vector<float> empty(360, 6.0f);
+  // 0.5 m/s and 0.5 rad/s for 2 pi seconds: a full circle of radius 1 m.
+  const int steps = static_cast<int>(std::lround(2 * kPi / 0.1));
+  for (int k = 0; k <= steps; ++k) g.observe(empty.data(), 0.5, 0.5);
+  EXPECT_NEAR(g.odom_theta(), steps * 0.05, 1e-9);
+  EXPECT_NEAR(std::hypot(g.odom_x() - std::sin(g.odom_theta()),
+                         g.odom_y() - (1 - std::cos(g.odom_theta()))),
+              0.0, 1e-6);
+}
+
+}  // namespace
