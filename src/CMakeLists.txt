@@ -33,12 +33,13 @@ else()
 endif()
 cdds_area(io DEPS cdds_core cdds_h5 yaml-cpp EXCLUDE h5_file.cpp)
 cdds_area(sim DEPS cdds_io box2d::box2d)
-cdds_area(env DEPS cdds_sim)
-cdds_area(nn DEPS cdds_io OpenMP::OpenMP_CXX)
-cdds_area(rl DEPS cdds_nn cdds_env OpenMP::OpenMP_CXX)
-# The deployment library: loads an exported actor.h5 and runs it; Eigen and HDF5 only.
+# The deployment library: loads an exported actor.h5 and runs it; Eigen and HDF5 only. The env
+# shares its footprint guard.
 cdds_area(deploy DEPS Eigen3::Eigen cdds_h5)
 add_library(cdds_policy ALIAS cdds_deploy)
+cdds_area(env DEPS cdds_sim cdds_deploy)
+cdds_area(nn DEPS cdds_io OpenMP::OpenMP_CXX)
+cdds_area(rl DEPS cdds_nn cdds_env OpenMP::OpenMP_CXX)
 cdds_area(control DEPS cdds_core cdds_deploy)
 cdds_area(eval DEPS cdds_control cdds_env cdds_deploy OpenMP::OpenMP_CXX)
 cdds_area(train DEPS cdds_rl cdds_eval cdds_deploy OpenMP::OpenMP_CXX)

@@ -22,6 +22,29 @@ std::string resolve(const std::string& path, const std::string& base_dir) {
 
 }  // namespace
 
+deploy::GuardSpec parse_guard(io::MapReader& r) {
+  deploy::GuardSpec g;
+  g.horizon = r.get_in<double>("horizon", deploy::kGuardHorizon, 0.0, 10.0);
+  g.margin = r.get_in<double>("margin", g.margin, 0.0, 1.0);
+  g.memory = r.get_in<double>("memory", g.memory, 0.0, 20.0);
+  r.finish();
+  return g;
+}
+
+deploy::ChairModel guard_chair_model(const sim::ChairSpec& chair, const sim::LidarSpec& lidar) {
+  deploy::ChairModel m;
+  m.length = chair.length;
+  m.width = chair.width;
+  m.lidar_x = lidar.mount_x;
+  m.lidar_y = lidar.mount_y;
+  m.wheel_radius = chair.wheel_radius;
+  m.half_track = chair.d;
+  m.motor_tau = chair.motor_tau;
+  m.wheel_accel_max = chair.accel_max;
+  m.wheel_speed_max = chair.wheel_speed_max;
+  return m;
+}
+
 std::pair<double, double> parse_arbitration(io::MapReader& r) {
   const double free_range = r.get_in<double>("free_range", 1.5, 0.0, 1000.0);
   const double full_range = r.get_in<double>("full_range", 0.8, 0.0, 1000.0);
@@ -74,6 +97,10 @@ WheelchairEnvConfig parse_wheelchair_env(io::MapReader& env, const std::string& 
   if (env.has("arbitration")) {
     io::MapReader r = env.map("arbitration");
     std::tie(c.arbitration_full_range, c.arbitration_free_range) = parse_arbitration(r);
+  }
+  if (env.has("guard")) {
+    io::MapReader r = env.map("guard");
+    c.guard = parse_guard(r);
   }
   {
     io::MapReader r = env.map("chair");
@@ -136,6 +163,11 @@ WheelchairEnv::WheelchairEnv(std::shared_ptr<const WheelchairEnvConfig> config)
   sim_ = sims_[0].get();
   history_ = deploy::BinHistory(config_->bins, config_->history);
   bins_.assign(static_cast<size_t>(config_->bins), 0.0f);
+  const sim::LidarSpec& lidar = *config_->lidar;
+  guard_ = deploy::FootprintGuard(
+      config_->guard, guard_chair_model(*config_->chair, lidar),
+      {lidar.beams, lidar.fov, lidar.range_max, config_->chair->control_period,
+       config_->chair->v_max, config_->chair->omega_max});
   record_bins();  // observation() before the first reset sees the idle scan, as before
 }
 
@@ -188,6 +220,8 @@ Vec WheelchairEnv::reset(uint64_t seed) {
   steps_ = 0;
   history_.clear();
   record_bins();
+  guard_.clear();
+  guard_.observe(sim_->scan().data(), sim_->v(), sim_->omega());
   user_.command(sim_->pose(), &v_user_, &omega_user_);
   info_ = StepInfo{};
   info_.collision = sim_->collided();
@@ -222,10 +256,12 @@ StepResult WheelchairEnv::step(const Vec& action) {
     v_cmd = w * v_cmd + (1 - w) * v_user_;
     omega_cmd = w * omega_cmd + (1 - w) * omega_user_;
   }
+  guard_.apply(&v_cmd, &omega_cmd);  // as deploy::Policy::act_scan, last
   const sim::WheelCommands previous_wheels = info_.wheel_commands;
   sim_->step(v_cmd, omega_cmd);
   ++steps_;
   record_bins();
+  guard_.observe(sim_->scan().data(), sim_->v(), sim_->omega());
   StepInfo& in = info_;
   in.collision = sim_->collided();
   in.nearest_distance = sim_->nearest_obstacle_distance();

@@ -50,16 +50,8 @@ deploy::ActorModel make_actor_model(const nn::Mlp& actor, const RunConfig& confi
   meta.arbitration_full_range = wc.arbitration_full_range;
   meta.arbitration_free_range = wc.arbitration_free_range;
   meta.action_mode = wc.action_mode;
-  const sim::ChairSpec& chair = *wc.chair;
-  meta.chair.length = chair.length;
-  meta.chair.width = chair.width;
-  meta.chair.lidar_x = wc.lidar->mount_x;
-  meta.chair.lidar_y = wc.lidar->mount_y;
-  meta.chair.motor_tau = chair.motor_tau;
-  meta.chair.wheel_radius = chair.wheel_radius;
-  meta.chair.half_track = chair.d;
-  meta.chair.wheel_accel_max = chair.accel_max;
-  meta.chair.wheel_speed_max = chair.wheel_speed_max;
+  meta.chair = env::guard_chair_model(*wc.chair, *wc.lidar);
+  meta.guard = wc.guard;
   apply(config.deploy, &meta);
   meta.config_hash = config.hash;
   meta.git_revision = git_revision;

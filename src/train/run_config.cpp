@@ -62,12 +62,7 @@ RunConfig parse_run_config(const io::YamlDoc& doc, const std::string& base_dir) 
     }
     if (d.has("guard")) {
       io::MapReader g = d.map("guard");
-      deploy::GuardSpec spec;
-      spec.horizon = g.get_in<double>("horizon", deploy::kGuardHorizon, 0.0, 10.0);
-      spec.margin = g.get_in<double>("margin", spec.margin, 0.0, 1.0);
-      spec.memory = g.get_in<double>("memory", spec.memory, 0.0, 20.0);
-      g.finish();
-      c.deploy.guard = spec;
+      c.deploy.guard = env::parse_guard(g);
     }
     d.finish();
   }

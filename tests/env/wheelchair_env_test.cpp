@@ -327,6 +327,19 @@ TEST(WheelchairEnv, ConfigErrorsNameTheKey) {
               "cfg.yaml:3: env.observation.history: lags must be strictly increasing");
   }
   try {
+    config_from("env:\n  world: " + maze() + "\n  guard: {horizon: -0.1}\n");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "cfg.yaml:3: env.guard.horizon: must be in [0, 10], got -0.1");
+  }
+  try {
+    config_from("env:\n  world: " + maze() + "\n  guard: {margins: 0.1}\n");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("env.guard.margins: unknown key"), std::string::npos)
+        << e.what();
+  }
+  try {
     config_from("env:\n  world: nowhere.yaml\n");
     FAIL();
   } catch (const InputError& e) {

@@ -265,6 +265,40 @@ TEST(TrainCli, ExportedActorMatchesTheTrainingSideActor) {
   fs::remove_all(out);
 }
 
+// Drives episodes of the run in `out` with the training-side actor in the env and with the
+// exported Policy side by side, checking that both give the same commands for up to `steps`
+// steps; returns how many of the Policy's commands its guard changed.
+int expect_drives_as_in_training(const fs::path& out, int steps_max) {
+  const train::RunConfig cfg = train::load_run_config((out / "config.yaml").string(), {});
+  rl::Td3 td3(cfg.td3, cfg.networks, cfg.obs_dim, cfg.act_dim, 0);
+  train::load_checkpoint((out / "checkpoint.h5").string(), [&](const auto& fn) {
+    fn("", [&](StateVisitor& v) { td3.visit(v); });
+  });
+  deploy::Policy policy = deploy::Policy::load((out / "actor.h5").string());
+  env::WheelchairEnv e(cfg.wheelchair);
+  int guarded = 0;
+  for (uint64_t seed : {1u, 2u}) {
+    Eigen::VectorXf obs = e.reset(seed);
+    policy.reset();
+    int steps = 0;
+    for (; steps < steps_max; ++steps) {
+      const auto& sim = e.simulation();
+      const deploy::Command c =
+          policy.act_scan(sim.scan().data(), static_cast<int>(sim.scan().size()), obs[21], obs[22],
+                          sim.v(), sim.omega());
+      guarded += policy.guarded();
+      const env::StepResult r = e.step(td3.act(obs));
+      EXPECT_NEAR(e.info().v_cmd, c.v_ref, 1e-5) << "seed " << seed << " step " << steps;
+      EXPECT_NEAR(e.info().omega_cmd, c.omega_ref, 1e-5) << "seed " << seed << " step " << steps;
+      if (std::abs(e.info().v_cmd - c.v_ref) > 1e-5) return guarded;  // one report is enough
+      if (r.terminated || r.truncated) break;
+      obs = r.obs;
+    }
+    EXPECT_GT(steps, 5) << "the episode must outlast the longest lag";
+  }
+  return guarded;
+}
+
 // With observation history, the deployed Policy must keep the same lagged bins as the env did in
 // training: an episode driven by the training-side actor and by the exported Policy side by side
 // gives the same commands at every step (a history mismatch shows after the first lag).
@@ -272,34 +306,24 @@ TEST(TrainCli, ExportedActorWithHistoryDrivesAsInTraining) {
   const fs::path out = test::fresh_dir("train_history");
   ASSERT_EQ(run_cdds("train --config configs/smoke.yaml --set env.observation.history=[2,5] --out " +
                      out.string()).exit_code, 0);
-  const train::RunConfig cfg = train::load_run_config((out / "config.yaml").string(), {});
-  ASSERT_EQ(cfg.obs_dim, 21 * 3 + 4);
-  rl::Td3 td3(cfg.td3, cfg.networks, cfg.obs_dim, cfg.act_dim, 0);
-  train::load_checkpoint((out / "checkpoint.h5").string(), [&](const auto& fn) {
-    fn("", [&](StateVisitor& v) { td3.visit(v); });
-  });
   deploy::Policy policy = deploy::Policy::load((out / "actor.h5").string());
   EXPECT_EQ(policy.meta().obs_history, (std::vector<int>{2, 5}));
   EXPECT_EQ(policy.meta().obs_layout, "lidar_bins[21],v_user,omega_user,v_chair,omega_chair,"
                                       "lidar_bins_lag2[21],lidar_bins_lag5[21]");
-  env::WheelchairEnv e(cfg.wheelchair);
-  for (uint64_t seed : {1u, 2u}) {
-    Eigen::VectorXf obs = e.reset(seed);
-    policy.reset();
-    int steps = 0;
-    for (; steps < 30; ++steps) {
-      const auto& sim = e.simulation();
-      const deploy::Command c =
-          policy.act_scan(sim.scan().data(), static_cast<int>(sim.scan().size()), obs[21], obs[22],
-                          sim.v(), sim.omega());
-      const env::StepResult r = e.step(td3.act(obs));
-      ASSERT_NEAR(e.info().v_cmd, c.v_ref, 1e-5) << "seed " << seed << " step " << steps;
-      ASSERT_NEAR(e.info().omega_cmd, c.omega_ref, 1e-5) << "seed " << seed << " step " << steps;
-      if (r.terminated || r.truncated) break;
-      obs = r.obs;
-    }
-    EXPECT_GT(steps, 5) << "the episode must outlast the longest lag";
-  }
+  expect_drives_as_in_training(out, 30);
+  fs::remove_all(out);
+}
+
+// Trained with the footprint guard (env.guard), the exported Policy guards as the env did: its
+// odometry, memory and choice of command match step for step.
+TEST(TrainCli, ExportedActorWithGuardDrivesAsInTraining) {
+  const fs::path out = test::fresh_dir("train_guard");
+  ASSERT_EQ(run_cdds("train --config configs/smoke.yaml --set env.guard.margin=0.1 --out " +
+                     out.string()).exit_code, 0);
+  const deploy::PolicyMeta m = deploy::load_actor((out / "actor.h5").string()).meta;
+  EXPECT_DOUBLE_EQ(m.guard.horizon, 0.1);  // the section's default
+  EXPECT_DOUBLE_EQ(m.guard.margin, 0.1);
+  EXPECT_GT(expect_drives_as_in_training(out, 300), 0) << "the guard must act in these episodes";
   fs::remove_all(out);
 }
 

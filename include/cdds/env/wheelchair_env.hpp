@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "cdds/deploy/footprint_guard.hpp"
 #include "cdds/env/env.hpp"
 #include "cdds/env/observation.hpp"
 #include "cdds/env/reward.hpp"
@@ -56,11 +57,21 @@ struct WheelchairEnvConfig {
   // evaluation's "no obstacle within" distance); free_range 0 turns it off.
   double arbitration_full_range = 0.0;
   double arbitration_free_range = 0.0;
+  // `guard: {horizon, margin, memory}` (s, m, m): the footprint guard of
+  // deploy/footprint_guard.hpp, applied in training too, last (after the arbitration); export
+  // records it as meta/guard_*. Without the section it is off; with it, horizon defaults to
+  // 0.1 s, margin to 0.03 m and memory to 2 m.
+  deploy::GuardSpec guard;
 };
+
+// The chair as the footprint guard models it (footprint, LiDAR mount, motor model).
+deploy::ChairModel guard_chair_model(const sim::ChairSpec& chair, const sim::LidarSpec& lidar);
+// Reads a `guard: {horizon, margin, memory}` map.
+deploy::GuardSpec parse_guard(io::MapReader& r);
 
 // Reads the `env:` section of a training config:
 //   {world, world_overrides | worlds, max_steps, output_filter, output_filter_fade_range,
-//    action_mode, arbitration, chair, lidar,
+//    action_mode, arbitration, guard, chair, lidar,
 //    observation: {bins, history}, reward, user}
 // with `worlds` a list of {file, weight, overrides}: each episode draws one world with
 // probability weight / sum of weights (from the reset seed, so runs stay reproducible).
@@ -129,6 +140,7 @@ class WheelchairEnv : public Env {
   double v_prev_ = 0, omega_prev_ = 0;  // the last filtered actor command, for output_filter
   int steps_ = 0;
   deploy::BinHistory history_;          // the normalised bins of the last steps
+  deploy::FootprintGuard guard_;        // off unless config guard.horizon > 0
   std::vector<float> bins_;             // the current scan's normalised bins (obs[0, bins))
   // Bins the current scan into bins_ (once per reset or step) and pushes it to history_.
   void record_bins();

@@ -52,13 +52,13 @@ struct LoggingConfig {
 // `deploy:` what the exported actor (actor.h5, best_actor.h5, cdds export) does with its
 // commands, when it differs from training: the output filter and the authority arbitration of
 // cdds/deploy/observation.hpp, and the footprint guard of cdds/deploy/footprint_guard.hpp.
-// Training ignores this section. Each item defaults to the env's (the guard to none).
+// Training ignores this section. Each item defaults to the env's.
 struct DeployConfig {
   std::optional<double> output_filter;             // alpha in [0, 1); default env.output_filter
   std::optional<double> output_filter_fade_range;  // m, >= 0; default env.output_filter_fade_range
   // {full_range, free_range} (m), {0, 0} = off; default env.arbitration
   std::optional<std::pair<double, double>> arbitration;
-  // `guard: {horizon, margin, memory}` (s, m, m; deploy/footprint_guard.hpp); default none
+  // `guard: {horizon, margin, memory}` (s, m, m; deploy/footprint_guard.hpp); default env.guard
   std::optional<deploy::GuardSpec> guard;
 };
 
