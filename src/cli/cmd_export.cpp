@@ -106,7 +106,8 @@ void register_export(CLI::App& app) {
                   "of the training's env.arbitration");
   cmd->add_option("--guard", opt->guard,
                   "HORIZON:MARGIN[:MEMORY] (s, m, m) or off: the footprint guard of the exported "
-                  "actor (docs/formats.md, \"Guard\"), instead of the config's deploy.guard");
+                  "actor (docs/formats.md, \"Footprint guard\"), instead of the config's "
+                  "deploy.guard");
   cmd->callback([opt] {
     train::DeployConfig o;
     if (!opt->output_filter.empty()) {

@@ -124,7 +124,9 @@ void validate_meta(const PolicyMeta& m, const std::string& source) {
       {"meta/wheel_accel_max", ch.wheel_accel_max},
       {"meta/wheel_speed_max", ch.wheel_speed_max}};
   for (const auto& [name, value] : positive) {
-    if (!(value > 0 && value < 1000)) bad(source, name, "must be in (0, 1000), got " + number(value));
+    if (!(value > 0 && value < 1000)) {
+      bad(source, name, "must be in (0, 1000), got " + number(value));
+    }
   }
   if (!(ch.motor_tau >= 0 && ch.motor_tau < 100)) {
     bad(source, "meta/motor_tau", "must be in [0, 100) s, got " + number(ch.motor_tau));

@@ -56,7 +56,8 @@ FootprintGuard::FootprintGuard(const GuardSpec& spec, const ChairModel& chair,
   // The farthest the prediction can take O: full speed for the horizon and the lag, then
   // braking at the acceleration limit.
   const double v = ctx_.v_max;
-  reach_ = std::hypot(chair_.length / 2, chair_.width / 2) + v * (spec_.horizon + chair_.motor_tau) +
+  reach_ = std::hypot(chair_.length / 2, chair_.width / 2) +
+           v * (spec_.horizon + chair_.motor_tau) +
            v * v / (2 * chair_.wheel_accel_max * chair_.wheel_radius) + spec_.margin;
   for (std::vector<double>* b : {&map_x_, &map_y_, &next_x_, &next_y_}) b->reserve(kMaxPoints);
   table_keys_.assign(2 * kMaxPoints, 0);  // at most half full

@@ -117,7 +117,8 @@ TEST(EvalCli, TheFootprintGuardKeepsAJoystickPassThroughOffTheWalls) {
   meta.guard = {0.1, 0.03, 2.0};
   cdds::deploy::save_actor(guarded.string(),
                            cdds::deploy::make_zero_actor({25, 8, 2}, {"relu", "linear"}, meta));
-  for (const std::string world : {"tests/eval/data/wall_ahead.yaml", "worlds/eval/door_open.yaml"}) {
+  for (const std::string world :
+       {"tests/eval/data/wall_ahead.yaml", "worlds/eval/door_open.yaml"}) {
     const fs::path out = tmp / fs::path(world).stem();
     const Result r = run_cdds("eval --controllers follow,guarded --policy follow=" +
                                   follow.string() + " --policy guarded=" + guarded.string() +
