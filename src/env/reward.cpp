@@ -17,23 +17,26 @@ RewardSpec parse_reward(io::MapReader& r) {
   s.beta = r.get_in<double>("beta", s.beta, 0.0, 1e9);
   s.theta = r.get_in<double>("theta", s.theta, 0.0, 1e9);
   s.k_jerk = r.get_in<double>("k_jerk", s.k_jerk, 0.0, 1e9);
+  s.k_guard = r.get_in<double>("k_guard", s.k_guard, 0.0, 1e9);
   if (!(s.alpha + s.beta + s.theta > 0)) r.fail("theta", "alpha + beta + theta must be positive");
   r.finish();
   return s;
 }
 
 RewardTerms compute_reward(const RewardSpec& s, bool collision, double d, double v_user,
-                           double v_cmd, double omega_user, double omega_cmd, double jerk) {
+                           double v_cmd, double omega_user, double omega_cmd, double jerk,
+                           double guard) {
   RewardTerms t;
   t.r_s = s.k_s * std::tanh(s.k_ss * (d - s.d_s));
   const double dv = std::abs(v_user - v_cmd);
   t.r_v = dv >= s.epsilon ? s.k_v / dv : s.k_v / s.epsilon;
   t.r_omega = -s.k_omega * std::abs(omega_user - omega_cmd);
   t.r_jerk = -s.k_jerk * jerk;
+  t.r_guard = -s.k_guard * guard;
   t.total = collision ? -s.k_c
                       : (s.alpha * t.r_s + s.beta * t.r_v + s.theta * t.r_omega) /
                                 (s.alpha + s.beta + s.theta) +
-                            t.r_jerk;
+                            t.r_jerk + t.r_guard;
   return t;
 }
 

@@ -256,7 +256,10 @@ StepResult WheelchairEnv::step(const Vec& action) {
     v_cmd = w * v_cmd + (1 - w) * v_user_;
     omega_cmd = w * omega_cmd + (1 - w) * omega_user_;
   }
+  const double v_unguarded = v_cmd, omega_unguarded = omega_cmd;
   guard_.apply(&v_cmd, &omega_cmd);  // as deploy::Policy::act_scan, last
+  const double guard_change = std::abs(v_cmd - v_unguarded) / c.v_max +
+                              std::abs(omega_cmd - omega_unguarded) / c.omega_max;
   const sim::WheelCommands previous_wheels = info_.wheel_commands;
   sim_->step(v_cmd, omega_cmd);
   ++steps_;
@@ -279,7 +282,7 @@ StepResult WheelchairEnv::step(const Vec& action) {
                                        (2.0 * c.control_period)
                                  : 0.0;
   in.reward = compute_reward(config_->reward, in.collision, in.nearest_distance, v_user_, v_cmd,
-                             omega_user_, omega_cmd, jerk);
+                             omega_user_, omega_cmd, jerk, guard_change);
   in.step = steps_;
   in.time = sim_->time();
 

@@ -38,6 +38,17 @@ TEST(Reward, JerkPenaltyIsAddedOutsideTheWeightedMean) {
   EXPECT_EQ(compute_reward(s, true, 0.0, 0.6, 0.5, 0.2, 0.1, 8.0).total, -s.k_c);
 }
 
+TEST(Reward, GuardPenaltyChargesTheGuardsChangeOfTheCommand) {
+  RewardSpec s;
+  const RewardTerms off = compute_reward(s, false, 0.5, 0.6, 0.5, 0.2, 0.1, 0.0, 0.7);
+  EXPECT_EQ(off.r_guard, 0.0);  // K_g = 0 by default
+  s.k_guard = 2.0;
+  const RewardTerms on = compute_reward(s, false, 0.5, 0.6, 0.5, 0.2, 0.1, 0.0, 0.7);
+  EXPECT_NEAR(on.r_guard, -1.4, 1e-12);
+  EXPECT_NEAR(on.total, off.total - 1.4, 1e-12);
+  EXPECT_EQ(compute_reward(s, false, 0.5, 0.6, 0.5, 0.2, 0.1, 0.0, 0.0).r_guard, 0.0);
+}
+
 TEST(Reward, SmallSpeedErrorIsCappedByEpsilon) {
   RewardSpec s;
   const RewardTerms t = compute_reward(s, false, 1.0, 0.5, 0.49, 0, 0);

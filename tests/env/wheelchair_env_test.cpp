@@ -117,6 +117,37 @@ TEST(WheelchairEnv, CollisionEndsTheEpisodeWithMinusKc) {
   EXPECT_GT(steps, 20);  // 3.45 m at <= 1 m/s
 }
 
+TEST(WheelchairEnv, TheGuardStopsTheChairBeforeTheWallAndItsInterventionsCost) {
+  // Full speed at the wall of CollisionEndsTheEpisodeWithMinusKc, with the guard: no collision,
+  // the guard's changes of the command charged by K_g.
+  auto cfg = config_from("env:\n  world: " + write_wall_world() +
+                         "\n  guard: {}\n  reward: {k_guard: 2}\n");
+  EXPECT_DOUBLE_EQ(cfg->guard.horizon, 0.1);  // the section's defaults
+  EXPECT_DOUBLE_EQ(cfg->guard.margin, 0.03);
+  WheelchairEnv e(cfg);
+  e.reset(1);
+  Vec full(2);
+  full << 1.f, 0.f;
+  int guarded = 0;
+  for (int k = 0; k < 200; ++k) {
+    const StepResult r = e.step(full);
+    ASSERT_FALSE(r.terminated) << "collision at step " << k;
+    const RewardTerms& t = e.info().reward;
+    if (e.info().v_cmd < 0.99) {
+      ++guarded;
+      EXPECT_LT(t.r_guard, 0.0) << "step " << k;
+      // v_max = omega_max = 1; the action asked (1 m/s, 0 rad/s)
+      EXPECT_NEAR(t.r_guard, -2.0 * ((1.0 - e.info().v_cmd) + std::abs(e.info().omega_cmd)),
+                  1e-9)
+          << "step " << k;
+    } else {
+      EXPECT_EQ(t.r_guard, 0.0) << "step " << k;
+    }
+  }
+  EXPECT_GT(guarded, 100);  // it stands before the wall, held there by the guard
+  EXPECT_GT(e.info().nearest_distance, 0.0);
+}
+
 TEST(WheelchairEnv, TruncatesAtMaxSteps) {
   auto cfg = config_from("env:\n  world: " + write_wall_world() + "\n  max_steps: 7\n");
   WheelchairEnv e(cfg);

@@ -8,7 +8,10 @@
 // Our addition, off by default: a jerk penalty outside the weighted mean, for smoother driving
 // (the fix the paper names for its policy's jerkiness, Sec. 5):
 //   r -= K_j J,  J = (|l_k - l_{k-1}| + |r_k - r_{k-1}|) / (2 dt)   (rad/s^2, Eq. 9 for one step)
-// with l, r the wheel speed references of this step and the previous one.
+// with l, r the wheel speed references of this step and the previous one. And with the footprint
+// guard in training (env.guard), a penalty for the guard's interventions, also off by default:
+//   r -= K_g G,  G = |V_guarded - V| / v_max + |Omega_guarded - Omega| / omega_max
+// with (V, Omega) the command before the guard, so that the policy learns not to need it.
 #pragma once
 
 #include "cdds/io/yaml_reader.hpp"
@@ -30,6 +33,7 @@ struct RewardSpec {
   double beta = 1.0;      // weight of R_v; default 1
   double theta = 1.0;     // weight of R_omega; default 1
   double k_jerk = 0.0;    // s^2/rad, K_j of the jerk penalty; 0 = off (default)
+  double k_guard = 0.0;   // K_g of the guard-intervention penalty; 0 = off (default)
 };
 
 // Reads a `reward:` mapping and calls r.finish().
@@ -40,11 +44,14 @@ struct RewardTerms {
   double r_v = 0;      // Eq. 7
   double r_omega = 0;  // Eq. 8
   double r_jerk = 0;   // -K_j J, the jerk penalty (0 when off)
+  double r_guard = 0;  // -K_g G, the guard-intervention penalty (0 when off)
   double total = 0;    // Eq. 5
 };
 
-// d in m; speeds in m/s and rad/s; jerk J in rad/s^2 (0 on an episode's first step).
+// d in m; speeds in m/s and rad/s; jerk J in rad/s^2 (0 on an episode's first step); guard G
+// the guard's normalised change of the command (0 without a guard).
 RewardTerms compute_reward(const RewardSpec& s, bool collision, double d, double v_user,
-                           double v_cmd, double omega_user, double omega_cmd, double jerk = 0.0);
+                           double v_cmd, double omega_user, double omega_cmd, double jerk = 0.0,
+                           double guard = 0.0);
 
 }  // namespace cdds::env
