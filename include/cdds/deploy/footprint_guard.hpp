@@ -41,7 +41,7 @@ namespace cdds::deploy {
 // keeps a way to stop (docs/training.md, "Sixth pass").
 constexpr double kGuardHorizon = 0.1;
 
-// The guard's settings (config `deploy.guard`, cdds export --guard). Immutable.
+// The guard's settings (config `deploy.guard` or `env.guard`, cdds export --guard). Immutable.
 struct GuardSpec {
   // s, how long a command is predicted as held before braking, in [0, 10]; 0 = off (default)
   double horizon = 0.0;
@@ -89,7 +89,9 @@ class FootprintGuard {
   bool apply(double* v, double* omega) const;
 
   // The least distance (m) of a remembered point to the footprint while the chair follows (v,
-  // omega) for the horizon and then brakes; stops early once below `floor`. +inf without points.
+  // omega) for the horizon and then brakes; +inf without points. With a `floor` > 0 it skips the
+  // points that cannot come that close and stops once below it: the result is then exact only
+  // below the floor, and otherwise some value at or above it.
   double predicted_clearance(double v, double omega, double floor = -1) const;
   // The same at rest, now.
   double clearance_now() const;
