@@ -1,5 +1,6 @@
 #include "cdds/deploy/actor_model.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <map>
@@ -144,6 +145,27 @@ void validate_meta(const PolicyMeta& m, const std::string& source) {
   }
 }
 
+// The guard's and the chair's float64 items of the meta (all optional), by dataset name; for
+// a const or a mutable meta.
+template <class Meta>
+auto guard_items(Meta& m) {
+  using Ptr = decltype(&m.guard.horizon);
+  return std::array<std::pair<const char*, Ptr>, 12>{{
+      {"meta/guard_horizon", &m.guard.horizon},
+      {"meta/guard_margin", &m.guard.margin},
+      {"meta/guard_memory", &m.guard.memory},
+      {"meta/chair_length", &m.chair.length},
+      {"meta/chair_width", &m.chair.width},
+      {"meta/lidar_mount_x", &m.chair.lidar_x},
+      {"meta/lidar_mount_y", &m.chair.lidar_y},
+      {"meta/motor_tau", &m.chair.motor_tau},
+      {"meta/wheel_radius", &m.chair.wheel_radius},
+      {"meta/wheel_half_track", &m.chair.half_track},
+      {"meta/wheel_accel_max", &m.chair.wheel_accel_max},
+      {"meta/wheel_speed_max", &m.chair.wheel_speed_max},
+  }};
+}
+
 // A count stored as an int64 scalar, in [1, 2^20].
 int read_count(const io::H5File& f, const std::string& name) {
   const int64_t v = f.read_int64(name);
@@ -261,18 +283,7 @@ void save_actor(const std::string& path, const ActorModel& model) {
   f.write("meta/output_filter_fade_range", &m.output_filter_fade_range, {});
   f.write("meta/arbitration_full_range", &m.arbitration_full_range, {});
   f.write("meta/arbitration_free_range", &m.arbitration_free_range, {});
-  f.write("meta/guard_horizon", &m.guard.horizon, {});
-  f.write("meta/guard_margin", &m.guard.margin, {});
-  f.write("meta/guard_memory", &m.guard.memory, {});
-  f.write("meta/chair_length", &m.chair.length, {});
-  f.write("meta/chair_width", &m.chair.width, {});
-  f.write("meta/lidar_mount_x", &m.chair.lidar_x, {});
-  f.write("meta/lidar_mount_y", &m.chair.lidar_y, {});
-  f.write("meta/motor_tau", &m.chair.motor_tau, {});
-  f.write("meta/wheel_radius", &m.chair.wheel_radius, {});
-  f.write("meta/wheel_half_track", &m.chair.half_track, {});
-  f.write("meta/wheel_accel_max", &m.chair.wheel_accel_max, {});
-  f.write("meta/wheel_speed_max", &m.chair.wheel_speed_max, {});
+  for (const auto& [name, value] : guard_items(m)) f.write(name, value, {});
   f.write_string("meta/config_hash", m.config_hash);
   f.write_string("meta/git_revision", m.git_revision);
   f.set_attribute("", "format", kActorFormat);
@@ -372,16 +383,7 @@ ActorModel load_actor(const std::string& path) {
   if (f.has("meta/arbitration_full_range")) {
     m.arbitration_full_range = f.read_double("meta/arbitration_full_range");
   }
-  const std::pair<const char*, double*> optional[] = {
-      {"meta/guard_horizon", &m.guard.horizon},   {"meta/guard_margin", &m.guard.margin},
-      {"meta/guard_memory", &m.guard.memory},     {"meta/chair_length", &m.chair.length},
-      {"meta/chair_width", &m.chair.width},       {"meta/lidar_mount_x", &m.chair.lidar_x},
-      {"meta/lidar_mount_y", &m.chair.lidar_y},   {"meta/motor_tau", &m.chair.motor_tau},
-      {"meta/wheel_radius", &m.chair.wheel_radius},
-      {"meta/wheel_half_track", &m.chair.half_track},
-      {"meta/wheel_accel_max", &m.chair.wheel_accel_max},
-      {"meta/wheel_speed_max", &m.chair.wheel_speed_max}};
-  for (const auto& [name, value] : optional) {
+  for (const auto& [name, value] : guard_items(m)) {
     if (f.has(name)) *value = f.read_double(name);
   }
   m.config_hash = f.read_string("meta/config_hash");

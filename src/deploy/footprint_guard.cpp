@@ -155,25 +155,13 @@ void FootprintGuard::observe(const float* ranges, double v_chair, double omega_c
   }
 }
 
-double FootprintGuard::footprint_clearance(double px, double py, double pth, double floor) const {
-  const double c = std::cos(pth), s = std::sin(pth);
-  const double hl = chair_.length / 2, hw = chair_.width / 2;
+double FootprintGuard::clearance_now() const {
   double best2 = std::numeric_limits<double>::infinity();
-  const double floor2 = floor > 0 ? floor * floor : -1;
   for (size_t i = 0; i < work_x_.size(); ++i) {
-    const double dx = work_x_[i] - px, dy = work_y_[i] - py;
-    const double ex = std::max(std::abs(c * dx + s * dy) - hl, 0.0);
-    const double ey = std::max(std::abs(-s * dx + c * dy) - hw, 0.0);
-    const double d2 = ex * ex + ey * ey;
-    if (d2 < best2) {
-      best2 = d2;
-      if (best2 < floor2) break;
-    }
+    best2 = std::min(best2, outside2(work_x_[i], work_y_[i]));
   }
   return std::sqrt(best2);
 }
-
-double FootprintGuard::clearance_now() const { return footprint_clearance(0, 0, 0, -1); }
 
 int FootprintGuard::predict(double v, double omega) const {
   const double half_diag = std::hypot(chair_.length / 2, chair_.width / 2);
@@ -227,7 +215,6 @@ double FootprintGuard::predicted_clearance(double v, double omega, double floor)
     hi_y = std::max(hi_y, p.y);
   }
   const double pad = std::hypot(chair_.length / 2, chair_.width / 2) + floor;
-  const double hl = chair_.length / 2, hw = chair_.width / 2;
   const double floor2 = floor > 0 ? floor * floor : -1;
   double best2 = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < work_x_.size(); ++i) {
@@ -237,9 +224,7 @@ double FootprintGuard::predicted_clearance(double v, double omega, double floor)
     for (int k = 0; k < n; ++k) {
       const Pose& p = path_[static_cast<size_t>(k)];
       const double dx = px - p.x, dy = py - p.y;
-      const double ex = std::max(std::abs(p.c * dx + p.s * dy) - hl, 0.0);
-      const double ey = std::max(std::abs(-p.s * dx + p.c * dy) - hw, 0.0);
-      best2 = std::min(best2, ex * ex + ey * ey);
+      best2 = std::min(best2, outside2(p.c * dx + p.s * dy, -p.s * dx + p.c * dy));
     }
     if (best2 < floor2) break;
   }

@@ -32,6 +32,8 @@
 // Everything is allocated at construction; observe and apply allocate nothing.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -108,9 +110,13 @@ class FootprintGuard {
   struct Pose {
     double x, y, c, s;  // m, m, cos and sin of the heading; current chair frame
   };
-  // Least point-to-footprint distance of the working points for a footprint at (px, py, pth)
-  // of the current frame.
-  double footprint_clearance(double px, double py, double pth, double floor) const;
+  // Squared distance (m^2) of a point (x ahead, y left of O, in the footprint's frame) to the
+  // footprint, 0 inside.
+  double outside2(double x, double y) const {
+    const double ex = std::max(std::abs(x) - chair_.length / 2, 0.0);
+    const double ey = std::max(std::abs(y) - chair_.width / 2, 0.0);
+    return ex * ex + ey * ey;
+  }
   // Fills path_ with the footprint's poses under (v, omega) (held, then braking); returns how
   // many.
   int predict(double v, double omega) const;
