@@ -129,6 +129,9 @@ void validate_meta(const PolicyMeta& m, const std::string& source) {
       bad(source, name, "must be in (0, 1000), got " + number(value));
     }
   }
+  if (!(ch.motor_steps >= 1 && ch.motor_steps <= 1000)) {
+    bad(source, "meta/motor_steps", "must be in [1, 1000], got " + std::to_string(ch.motor_steps));
+  }
   if (!(ch.motor_tau >= 0 && ch.motor_tau < 100)) {
     bad(source, "meta/motor_tau", "must be in [0, 100) s, got " + number(ch.motor_tau));
   }
@@ -284,6 +287,8 @@ void save_actor(const std::string& path, const ActorModel& model) {
   f.write("meta/arbitration_full_range", &m.arbitration_full_range, {});
   f.write("meta/arbitration_free_range", &m.arbitration_free_range, {});
   for (const auto& [name, value] : guard_items(m)) f.write(name, value, {});
+  const int64_t motor_steps = m.chair.motor_steps;
+  f.write("meta/motor_steps", &motor_steps, {});
   f.write_string("meta/config_hash", m.config_hash);
   f.write_string("meta/git_revision", m.git_revision);
   f.set_attribute("", "format", kActorFormat);
@@ -386,6 +391,7 @@ ActorModel load_actor(const std::string& path) {
   for (const auto& [name, value] : guard_items(m)) {
     if (f.has(name)) *value = f.read_double(name);
   }
+  if (f.has("meta/motor_steps")) m.chair.motor_steps = read_count(f, "meta/motor_steps");
   m.config_hash = f.read_string("meta/config_hash");
   m.git_revision = f.read_string("meta/git_revision");
   if (m.obs_layout.empty()) bad(path, "meta/obs_layout", "is empty");

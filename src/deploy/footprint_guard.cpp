@@ -18,8 +18,7 @@ constexpr size_t kMaxPoints = 16384;         // points remembered at most (the n
 // The footprint may move at most this fraction of the margin between two prediction samples.
 constexpr double kSampleFraction = 0.5;
 constexpr int kMaxSamples = 1000;  // prediction samples at most
-constexpr int kMinPerPeriod = 4;   // prediction steps per control period, at least
-constexpr int kMaxPerPeriod = 20;  // and at most
+constexpr int kMaxPerUpdate = 5;   // prediction samples per motor update, at most
 constexpr double kStopped = 1e-3;        // rad/s: a wheel speed the prediction counts as stopped
 
 // Moves the pose (x, y, theta) along the arc of constant (v, omega) for dt seconds.
@@ -34,6 +33,14 @@ void integrate(double v, double omega, double dt, double* x, double* y, double* 
     *y -= r * (std::cos(*theta + dth) - std::cos(*theta));
   }
   *theta += dth;
+}
+
+// Moves the pose (x, y, theta) as the simulator's sub-step does: dt seconds straight along the
+// heading at (v, omega)'s start, the heading turning at omega meanwhile.
+void move(double v, double omega, double dt, double* x, double* y, double* theta) {
+  *x += v * dt * std::cos(*theta);
+  *y += v * dt * std::sin(*theta);
+  *theta += omega * dt;
 }
 
 // One wheel's next speed (rad/s) under the motor model: first-order lag toward the reference,
@@ -73,6 +80,8 @@ void FootprintGuard::clear() {
   x_ = y_ = theta_ = 0;
   has_speeds_ = false;
   v_ = omega_ = 0;
+  has_command_ = false;
+  command_v_ = command_omega_ = 0;
   work_x_.clear();
   work_y_.clear();
 }
@@ -94,12 +103,41 @@ void FootprintGuard::keep(double x, double y) {
   next_y_.push_back(y);
 }
 
+void FootprintGuard::advance(double v, double omega) {
+  const double period = ctx_.control_period;
+  if (!has_command_) {
+    integrate((v_ + v) / 2, (omega_ + omega) / 2, period, &x_, &y_, &theta_);
+    return;
+  }
+  // Wheel speeds (rad/s) at the start, measured now, and their references (Eqs. 1-2).
+  const double radius = chair_.wheel_radius, d = chair_.half_track;
+  const double left0 = (v_ - omega_ * d) / radius, right0 = (v_ + omega_ * d) / radius;
+  const double left1 = (v - omega * d) / radius, right1 = (v + omega * d) / radius;
+  const double ref_left = (command_v_ - command_omega_ * d) / radius;
+  const double ref_right = (command_v_ + command_omega_ * d) / radius;
+  const int steps = chair_.motor_steps;
+  const double h = period / steps;
+  // Where the motor model ends, so that its path can be corrected to end at the measurement.
+  double left = left0, right = right0;
+  for (int k = 0; k < steps; ++k) {
+    left = respond(left, ref_left, chair_, h);
+    right = respond(right, ref_right, chair_, h);
+  }
+  const double fix_left = left1 - left, fix_right = right1 - right;
+  left = left0;
+  right = right0;
+  for (int k = 1; k <= steps; ++k) {
+    left = respond(left, ref_left, chair_, h);
+    right = respond(right, ref_right, chair_, h);
+    const double share = static_cast<double>(k) / steps;
+    const double l = left + share * fix_left, r = right + share * fix_right;
+    move((l + r) * radius / 2, (r - l) * radius / (2 * d), h, &x_, &y_, &theta_);
+  }
+}
+
 void FootprintGuard::observe(const float* ranges, double v_chair, double omega_chair) {
   if (!enabled()) return;
-  if (has_speeds_) {
-    integrate((v_ + v_chair) / 2, (omega_ + omega_chair) / 2, ctx_.control_period, &x_, &y_,
-              &theta_);
-  }
+  if (has_speeds_) advance(v_chair, omega_chair);
   v_ = v_chair;
   omega_ = omega_chair;
   has_speeds_ = true;
@@ -128,6 +166,8 @@ void FootprintGuard::observe(const float* ranges, double v_chair, double omega_c
     const double dx = map_x_[i] - x_, dy = map_y_[i] - y_;
     const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
     if (lx * lx + ly * ly > memory2) continue;
+    // Inside the footprint: not an obstacle (the chair would be on it), but range noise.
+    if (std::abs(lx) < chair_.length / 2 && std::abs(ly) < chair_.width / 2) continue;
     const double bx = lx - chair_.lidar_x, by = ly - chair_.lidar_y;
     const double bearing = std::atan2(by, bx);
     if (std::abs(bearing) < ctx_.fov / 2) {
@@ -164,18 +204,16 @@ double FootprintGuard::clearance_now() const {
 }
 
 int FootprintGuard::predict(double v, double omega) const {
-  const double half_diag = std::hypot(chair_.length / 2, chair_.width / 2);
+  const ChairModel& c = chair_;
+  const double half_diag = std::hypot(c.length / 2, c.width / 2);
+  const double h = ctx_.control_period / c.motor_steps;  // s between two motor updates
   // Fast enough sampling: the footprint moves at most kSampleFraction * margin per sample.
   const double speed = std::max(std::abs(v), std::abs(v_)) +
                        std::max(std::abs(omega), std::abs(omega_)) * half_diag;
   const double step = std::max(kSampleFraction * std::max(spec_.margin, 0.01), 1e-3);
-  // Whole fractions of the control period, at least 4 (the simulator's sub-steps by default).
-  const int per_period = std::min(
-      kMaxPerPeriod,
-      std::max(kMinPerPeriod, static_cast<int>(std::ceil(speed * ctx_.control_period / step))));
-  const double dt = ctx_.control_period / per_period;
-  const int hold_steps = static_cast<int>(std::ceil(spec_.horizon / dt - 1e-9));
-  const ChairModel& c = chair_;
+  const int per_update =
+      std::min(kMaxPerUpdate, std::max(1, static_cast<int>(std::ceil(speed * h / step))));
+  const int hold_updates = static_cast<int>(std::ceil(spec_.horizon / h - 1e-9));
   // Wheel speeds (rad/s) from (V, Omega): w_R = (V + Omega d) / R, w_L = (V - Omega d) / R.
   double right = (v_ + omega_ * c.half_track) / c.wheel_radius;
   double left = (v_ - omega_ * c.half_track) / c.wheel_radius;
@@ -185,17 +223,21 @@ int FootprintGuard::predict(double v, double omega) const {
                                              -c.wheel_speed_max), c.wheel_speed_max);
   double x = 0, y = 0, th = 0;
   int n = 0;
-  for (int k = 0; k < kMaxSamples; ++k) {
-    const bool holding = k < hold_steps;  // then braking: command (0, 0)
+  for (int k = 0; n + per_update <= kMaxSamples; ++k) {
+    const bool holding = k < hold_updates;  // then braking: command (0, 0)
     if (!holding && std::abs(right) < kStopped && std::abs(left) < kStopped) break;
-    const double nr = respond(right, holding ? hold_right : 0.0, c, dt);
-    const double nl = respond(left, holding ? hold_left : 0.0, c, dt);
-    const double mean_v = (nr + right + nl + left) * c.wheel_radius / 4;
-    const double mean_w = (nr + right - nl - left) * c.wheel_radius / (4 * c.half_track);
-    integrate(mean_v, mean_w, dt, &x, &y, &th);
-    right = nr;
-    left = nl;
-    path_[static_cast<size_t>(n++)] = {x, y, std::cos(th), std::sin(th)};
+    right = respond(right, holding ? hold_right : 0.0, c, h);
+    left = respond(left, holding ? hold_left : 0.0, c, h);
+    const double vk = (right + left) * c.wheel_radius / 2;
+    const double wk = (right - left) * c.wheel_radius / (2 * c.half_track);
+    const double x0 = x, y0 = y, th0 = th;
+    for (int j = 1; j <= per_update; ++j) {  // samples along this update's motion
+      x = x0;
+      y = y0;
+      th = th0;
+      move(vk, wk, h * j / per_update, &x, &y, &th);
+      path_[static_cast<size_t>(n++)] = {x, y, std::cos(th), std::sin(th)};
+    }
   }
   return n;
 }
@@ -231,7 +273,15 @@ double FootprintGuard::predicted_clearance(double v, double omega, double floor)
   return std::sqrt(best2);
 }
 
-bool FootprintGuard::apply(double* v, double* omega) const {
+bool FootprintGuard::apply(double* v, double* omega) {
+  const bool changed = choose(v, omega);
+  has_command_ = true;
+  command_v_ = *v;
+  command_omega_ = *omega;
+  return changed;
+}
+
+bool FootprintGuard::choose(double* v, double* omega) const {
   if (!enabled() || work_x_.empty()) return false;
   // Keep the margin; inside it, keep half the clearance there is, and never come closer than
   // kFloor (or than now, if closer already).

@@ -42,6 +42,7 @@ deploy::ChairModel guard_chair_model(const sim::ChairSpec& chair, const sim::Lid
   m.motor_tau = chair.motor_tau;
   m.wheel_accel_max = chair.accel_max;
   m.wheel_speed_max = chair.wheel_speed_max;
+  m.motor_steps = chair.substeps;
   return m;
 }
 

@@ -174,6 +174,7 @@ TEST_F(ActorModelTest, GuardAndChairRoundTripAndAreValidated) {
   m.meta.chair.length = 1.2;
   m.meta.chair.half_track = 0.3;
   m.meta.chair.wheel_accel_max = 5;
+  m.meta.chair.motor_steps = 8;
   const std::string path = file("guard.h5");
   save_actor(path, m);
   EXPECT_EQ(H5File::open_read(path).read_double("meta/guard_horizon"), 0.2);
@@ -184,10 +185,12 @@ TEST_F(ActorModelTest, GuardAndChairRoundTripAndAreValidated) {
   EXPECT_EQ(back.meta.chair.length, 1.2);
   EXPECT_EQ(back.meta.chair.half_track, 0.3);
   EXPECT_EQ(back.meta.chair.wheel_accel_max, 5);
+  EXPECT_EQ(back.meta.chair.motor_steps, 8);
   // Files of earlier versions have no guard.
   const ActorModel old = load_actor(write_raw("noguard.h5", model_));
   EXPECT_EQ(old.meta.guard.horizon, 0.0);
   EXPECT_EQ(old.meta.chair.width, 0.7);
+  EXPECT_EQ(old.meta.chair.motor_steps, 4);
   ActorModel bad = m;
   bad.meta.guard.horizon = -1;
   EXPECT_NE(error_of([&] { validate_actor(bad, "m"); }).find("meta/guard_horizon"),
@@ -195,6 +198,10 @@ TEST_F(ActorModelTest, GuardAndChairRoundTripAndAreValidated) {
   bad = m;
   bad.meta.guard.memory = 30;
   EXPECT_NE(error_of([&] { validate_actor(bad, "m"); }).find("meta/guard_memory"),
+            std::string::npos);
+  bad = m;
+  bad.meta.chair.motor_steps = 0;
+  EXPECT_NE(error_of([&] { validate_actor(bad, "m"); }).find("meta/motor_steps"),
             std::string::npos);
   bad = m;
   bad.meta.chair.wheel_radius = 0;

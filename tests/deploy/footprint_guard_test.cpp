@@ -184,6 +184,79 @@ TEST(FootprintGuard, ForgetsWhatTheLidarSeesThrough) {
   EXPECT_GT(g.remembered(), seen);  // the far points and the new near ones
 }
 
+TEST(FootprintGuard, IgnoresRememberedPointsInsideTheFootprint) {
+  // One scan with a noise-like return 5 cm ahead of the front-right corner (a real obstacle
+  // there would be hit), then, one period at 1 m/s later, a wall 0.35 m ahead of the front
+  // edge.
+  const std::vector<Segment> ghost = {{0.60, -0.345, 0.60, -0.335}};
+  FootprintGuard g = make_guard(0.1, 0.03);
+  g.observe(scan_of(ghost, 0, 0, 0).data(), 1.0, 0);
+  double v = 1.0, w = 0;
+  g.apply(&v, &w);
+  g.observe(scan_of(wall_ahead(0.45), 0.1, 0, 0).data(), 1.0, 0);
+  // The remembered return is now inside the footprint (and out of the LiDAR's view), which
+  // cannot be: the clearance is the wall's.
+  EXPECT_NEAR(g.odom_x(), 0.1, 1e-9);
+  EXPECT_NEAR(g.clearance_now(), 0.35, 0.01);
+  // So the guard still keeps its margin to the wall (with the point kept, the clearance now
+  // would be 0 and any command would pass).
+  EXPECT_LT(g.predicted_clearance(1.0, 0), 0.03);
+  v = 1.0;
+  w = 0;
+  EXPECT_TRUE(g.apply(&v, &w));
+  EXPECT_LT(v, 1.0);
+}
+
+// The simulator's wheels (sim::motor_update) and sub-steps, in the test's own words: the chair
+// of ChairModel{} driven by a command for one control period of 4 sub-steps, each moving the
+// pose straight along the heading at its start while the heading turns.
+struct TrueChair {
+  double x = 0, y = 0, theta = 0, left = 0, right = 0;  // pose, wheel speeds (rad/s)
+  void step(double v, double omega) {
+    const ChairModel c;
+    const double dt = 0.1 / c.motor_steps;
+    const double ref_l = (v - omega * c.half_track) / c.wheel_radius;
+    const double ref_r = (v + omega * c.half_track) / c.wheel_radius;
+    for (int k = 0; k < c.motor_steps; ++k) {
+      auto update = [&](double w, double ref) {
+        const double change = std::clamp((ref - w) * (1 - std::exp(-dt / c.motor_tau)),
+                                         -c.wheel_accel_max * dt, c.wheel_accel_max * dt);
+        return std::clamp(w + change, -c.wheel_speed_max, c.wheel_speed_max);
+      };
+      left = update(left, ref_l);
+      right = update(right, ref_r);
+      x += (left + right) * c.wheel_radius / 2 * dt * std::cos(theta);
+      y += (left + right) * c.wheel_radius / 2 * dt * std::sin(theta);
+      theta += (right - left) * c.wheel_radius / (2 * c.half_track) * dt;
+    }
+  }
+  double v() const { return (left + right) * ChairModel{}.wheel_radius / 2; }
+  double omega() const {
+    return (right - left) * ChairModel{}.wheel_radius / (2 * ChairModel{}.half_track);
+  }
+};
+
+TEST(FootprintGuard, OdometryFollowsTheMotorModelBetweenMeasurements) {
+  // Starts, turns both ways and stops, with a new command every period: the mean of two
+  // measured speeds is off by millimetres here (the lag and the sub-steps); the guard's
+  // odometry replays the motors toward the command it let through.
+  FootprintGuard g = make_guard(0.1, 0.03);
+  const std::vector<float> empty(360, 6.0f);
+  TrueChair chair;
+  double worst = 0;
+  for (int k = 0; k < 100; ++k) {
+    g.observe(empty.data(), chair.v(), chair.omega());
+    worst = std::max({worst, std::abs(g.odom_x() - chair.x), std::abs(g.odom_y() - chair.y),
+                      std::abs(g.odom_theta() - chair.theta)});
+    double v = k < 80 ? 0.6 * (k % 20 < 10 ? 1.0 : 0.3) : 0.0;
+    double w = k < 80 ? std::sin(0.4 * k) : 0.0;
+    g.apply(&v, &w);  // no points: unchanged, and remembered as sent
+    chair.step(v, w);
+  }
+  EXPECT_GT(std::hypot(chair.x, chair.y), 2.0);  // it went somewhere
+  EXPECT_LT(worst, 1e-6);
+}
+
 TEST(FootprintGuard, OdometryFollowsAnArc) {
   FootprintGuard g = make_guard();
   const std::vector<float> empty(360, 6.0f);

@@ -6,8 +6,12 @@
 // `cdds eval` apply the very same guard; docs/formats.md, "Footprint guard".
 //
 // Per step (FootprintGuard::observe, then FootprintGuard::apply):
-//  1. Odometry: the pose moves along the arc of the mean of the previous and the current
-//     measured speeds over one control period.
+//  1. Odometry: the pose moves over one control period as the wheels went from the previous
+//     measured speeds toward the last command apply() let through, under the motor model
+//     (ChairModel, motor_steps updates per period), corrected linearly in time so that they
+//     end at the speeds measured now (before the first command: the mean of the two measured
+//     speeds). Between two motor updates the chair moves as the simulator moves it: straight
+//     along the heading it had, while the heading turns at the constant rate.
 //  2. The scan's returns (ranges below range_max; the minimum of each group of beams spanning
 //     at most 1 degree) join the remembered points, in the odometry frame. A remembered point
 //     is forgotten once it is more than `memory` metres from O, or when this scan sees
@@ -19,7 +23,8 @@
 //     take O + margin) are moved into the current chair frame.
 //  4. A command (v, omega) is predicted as held for `horizon` seconds and then braked to a stop
 //     (command (0, 0)): each wheel's speed approaches its reference as the simulator's motors
-//     do (first-order lag, acceleration and speed limits), starting from the measured speeds.
+//     do (first-order lag, acceleration and speed limits, motor_steps updates per period),
+//     starting from the measured speeds; the footprint is sampled between the updates.
 //     Its clearance is the least distance of a point to the footprint (a rectangle centred on
 //     O) along the way. A command that passes leaves a way to stop, so the next step has one.
 //  5. With c0 the clearance at rest now, the command is kept if its clearance is at least
@@ -65,6 +70,9 @@ struct ChairModel {
   double motor_tau = 0.15;        // s, first-order lag of each wheel (0 = none); default 0.15
   double wheel_accel_max = 6.0;   // rad/s^2, wheel acceleration limit; default 6
   double wheel_speed_max = 6.0;   // rad/s, wheel speed limit; default 6
+  // Motor updates per control period (sim::ChairSpec::substeps), in [1, 1000]: the wheels'
+  // speeds change at these instants and hold between them; default 4
+  int motor_steps = 4;
 };
 
 // The LiDAR and control facts the guard uses (from PolicyMeta).
@@ -88,7 +96,9 @@ class FootprintGuard {
   // This step's scan (`beams` ranges, m) and measured speeds (m/s, rad/s).
   void observe(const float* ranges, double v_chair, double omega_chair);
   // Replaces (*v, *omega) (m/s, rad/s) by the guarded command; returns true if it changed it.
-  bool apply(double* v, double* omega) const;
+  // The result is the command the next observe() takes the chair to have followed: call
+  // observe, then apply, once per control period, and send the chair what apply returns.
+  bool apply(double* v, double* omega);
 
   // The least distance (m) of a remembered point to the footprint while the chair follows (v,
   // omega) for the horizon and then brakes; +inf without points. With a `floor` > 0 it skips the
@@ -121,6 +131,10 @@ class FootprintGuard {
   // many.
   int predict(double v, double omega) const;
 
+  // apply()'s choice, without remembering it.
+  bool choose(double* v, double* omega) const;
+  // Moves the odometry pose over the last control period to the measured speeds (v, omega).
+  void advance(double v, double omega);
   // Adds an odometry-frame point to next_ unless its 1 cm cell has one already this step.
   void keep(double x, double y);
 
@@ -139,6 +153,8 @@ class FootprintGuard {
   double x_ = 0, y_ = 0, theta_ = 0;    // odometry pose
   bool has_speeds_ = false;
   double v_ = 0, omega_ = 0;            // the last measured speeds
+  bool has_command_ = false;
+  double command_v_ = 0, command_omega_ = 0;  // the last command apply() let through
 };
 
 }  // namespace cdds::deploy
