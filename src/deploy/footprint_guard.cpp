@@ -13,6 +13,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kPointSpacing = kPi / 180;  // rad, widest beam group of one stored point
 constexpr double kCell = 0.01;               // m, de-duplication cell
 constexpr double kFloor = 0.01;              // m, but no command brings it closer than this
+constexpr double kTooClose = 0.001;         // m off the footprint, where a too-close return goes
 constexpr double kSeeThrough = 0.05;         // m, a beam this much beyond a point clears it
 constexpr size_t kMaxPoints = 16384;         // points remembered at most (the newest kept)
 // The footprint may move at most this fraction of the margin between two prediction samples.
@@ -135,6 +136,16 @@ void FootprintGuard::advance(double v, double omega) {
   }
 }
 
+double FootprintGuard::too_close(double bearing) const {
+  // March out along the beam from the mount to the first point kTooClose off the footprint.
+  const double dx = std::cos(bearing), dy = std::sin(bearing);
+  for (double r = 0; r < ctx_.range_min; r += kTooClose / 2) {
+    if (outside2(chair_.lidar_x + r * dx, chair_.lidar_y + r * dy) >= kTooClose * kTooClose)
+      return r;
+  }
+  return ctx_.range_min;
+}
+
 void FootprintGuard::observe(const float* ranges, double v_chair, double omega_chair) {
   if (!enabled()) return;
   if (has_speeds_) advance(v_chair, omega_chair);
@@ -156,8 +167,10 @@ void FootprintGuard::observe(const float* ranges, double v_chair, double omega_c
     }
     if (best < 0) continue;
     const double a = -ctx_.fov / 2 + (best + 0.5) * ctx_.fov / ctx_.beams;
-    const double px = chair_.lidar_x + ranges[best] * std::cos(a);
-    const double py = chair_.lidar_y + ranges[best] * std::sin(a);
+    // (The scan is float: its clipped ranges may sit a rounding above the double range_min.)
+    const double range = ranges[best] > ctx_.range_min + 1e-6 ? ranges[best] : too_close(a);
+    const double px = chair_.lidar_x + range * std::cos(a);
+    const double py = chair_.lidar_y + range * std::sin(a);
     keep(x_ + c * px - s * py, y_ + s * px + c * py);
   }
   // Then the remembered points this scan neither moved out of memory nor saw through.

@@ -167,7 +167,7 @@ WheelchairEnv::WheelchairEnv(std::shared_ptr<const WheelchairEnvConfig> config)
   const sim::LidarSpec& lidar = *config_->lidar;
   guard_ = deploy::FootprintGuard(
       config_->guard, guard_chair_model(*config_->chair, lidar),
-      {lidar.beams, lidar.fov, lidar.range_max, config_->chair->control_period,
+      {lidar.beams, lidar.fov, lidar.range_max, lidar.range_min, config_->chair->control_period,
        config_->chair->v_max, config_->chair->omega_max});
   record_bins();  // observation() before the first reset sees the idle scan, as before
 }

@@ -207,6 +207,20 @@ TEST(FootprintGuard, IgnoresRememberedPointsInsideTheFootprint) {
   EXPECT_LT(v, 1.0);
 }
 
+TEST(FootprintGuard, TakesAReturnClippedToTheMinimumRangeAsTouching) {
+  // A wall 2 cm ahead of the LiDAR on the front edge; the LiDAR cannot measure below 5 cm and
+  // reports 5 cm on every beam that hits it that close.
+  std::vector<float> ranges = scan_of(wall_ahead(0.02), 0, 0, 0);
+  for (float& r : ranges) r = std::max(r, 0.05f);
+  FootprintGuard g = make_guard(0.1, 0.03);
+  g.observe(ranges.data(), 0, 0);
+  // Taken at 5 cm, the wall would leave room to creep on; the guard keeps it 1 mm off instead.
+  EXPECT_LT(g.clearance_now(), 0.002);
+  double v = 0.05, w = 0;
+  EXPECT_TRUE(g.apply(&v, &w));
+  EXPECT_EQ(v, 0.0);
+}
+
 // The simulator's wheels (sim::motor_update) and sub-steps, in the test's own words: the chair
 // of ChairModel{} driven by a command for one control period of 4 sub-steps, each moving the
 // pose straight along the heading at its start while the heading turns.

@@ -13,7 +13,9 @@
 //     speeds). Between two motor updates the chair moves as the simulator moves it: straight
 //     along the heading it had, while the heading turns at the constant rate.
 //  2. The scan's returns (ranges below range_max; the minimum of each group of beams spanning
-//     at most 1 degree) join the remembered points, in the odometry frame. A remembered point
+//     at most 1 degree) join the remembered points, in the odometry frame. A return at
+//     range_min is something at most that close: it is placed 1 mm outside the footprint
+//     along its beam, not at range_min. A remembered point
 //     is forgotten once it is more than `memory` metres from O, or when this scan sees
 //     through it (it lies in the field of view and the beam toward it reads 5 cm or more
 //     beyond it, or no return). One point is kept per 1 cm cell, the newest. So what has
@@ -80,6 +82,8 @@ struct GuardContext {
   int beams = 360;               // beams of a scan
   double fov = 3.14159265358979323846;  // rad, centred ahead; beam 0 on the right
   double range_max = 6.0;        // m; a range at or above it is no return
+  // m; a range at or below it is a return closer than this (the scan is clipped to it)
+  double range_min = 0.05;
   double control_period = 0.1;   // s, time between two observe() calls
   double v_max = 1.0;            // m/s
   double omega_max = 1.0;        // rad/s
@@ -133,6 +137,9 @@ class FootprintGuard {
 
   // apply()'s choice, without remembering it.
   bool choose(double* v, double* omega) const;
+  // The range (m) at which a return clipped to range_min is kept along a beam of this bearing
+  // (rad, from the LiDAR): the first point kTooClose outside the footprint, at most range_min.
+  double too_close(double bearing) const;
   // Moves the odometry pose over the last control period to the measured speeds (v, omega).
   void advance(double v, double omega);
   // Adds an odometry-frame point to next_ unless its 1 cm cell has one already this step.
