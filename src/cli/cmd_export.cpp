@@ -86,12 +86,20 @@ deploy::GuardSpec parse_guard(const std::string& text) {
 
 void register_export(CLI::App& app) {
   struct Options {
-    std::string run, out, which = "best";
+    std::string run, actor, out, which = "best";
     std::string output_filter, arbitration, guard;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("export", "Export a run's actor for deployment (actor.h5)");
-  cmd->add_option("--run", opt->run, "Run directory")->required();
+  CLI::App* cmd = app.add_subcommand(
+      "export", "Export a run's actor for deployment (actor.h5), or re-export an actor.h5 with "
+                "other deployment settings");
+  CLI::Option* run = cmd->add_option("--run", opt->run, "Run directory");
+  CLI::Option* actor = cmd->add_option(
+      "--actor", opt->actor,
+      "An exported actor.h5 instead of a run: written again with the deployment settings "
+      "given (--output-filter, --arbitration, --guard), its weights unchanged");
+  run->excludes(actor);
+  actor->excludes(run);
   cmd->add_option("--out", opt->out, "Output file")->required();
   cmd->add_option("--which", opt->which,
                   "best (best evaluation return), latest (checkpoint) or selected "
@@ -108,7 +116,12 @@ void register_export(CLI::App& app) {
                   "HORIZON:MARGIN[:MEMORY] (s, m, m) or off: the footprint guard of the exported "
                   "actor (docs/formats.md, \"Footprint guard\"), instead of the config's "
                   "deploy.guard");
-  cmd->callback([opt] {
+  cmd->callback([opt, run, actor, cmd] {
+    if (run->count() == 0 && actor->count() == 0)
+      throw InputError("export: give --run DIR or --actor FILE");
+    const bool which_given = cmd->get_option("--which")->count() > 0;
+    if (actor->count() > 0 && which_given)
+      throw InputError("--which: applies to --run only (an --actor file is one actor)");
     train::DeployConfig o;
     if (!opt->output_filter.empty()) {
       const std::pair<double, double> f = parse_output_filter(opt->output_filter);
@@ -117,6 +130,11 @@ void register_export(CLI::App& app) {
     }
     if (!opt->arbitration.empty()) o.arbitration = parse_arbitration(opt->arbitration);
     if (!opt->guard.empty()) o.guard = parse_guard(opt->guard);
+    if (actor->count() > 0) {
+      train::export_actor(opt->actor, opt->out, o);
+      std::printf("wrote %s (the actor of %s)\n", opt->out.c_str(), opt->actor.c_str());
+      return;
+    }
     train::export_run(opt->run, opt->out, opt->which, CDDS_GIT_REVISION, o);
     std::printf("wrote %s (%s actor of %s)\n", opt->out.c_str(), opt->which.c_str(), opt->run.c_str());
   });

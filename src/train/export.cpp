@@ -106,4 +106,10 @@ void export_run(const std::string& run_dir, const std::string& out, const std::s
   deploy::save_actor(out, model);
 }
 
+void export_actor(const std::string& in, const std::string& out, const DeployConfig& overrides) {
+  deploy::ActorModel model = deploy::load_actor(in);
+  apply(overrides, &model.meta);
+  deploy::save_actor(out, model);
+}
+
 }  // namespace cdds::train

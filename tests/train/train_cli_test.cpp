@@ -456,6 +456,46 @@ TEST(TrainCli, ExportCarriesTheArbitration) {
   fs::remove_all(out);
 }
 
+TEST(TrainCli, ExportReExportsAnActorWithOtherDeploymentSettings) {
+  // The shipped policy, without its run: the deployment settings change, the weights do not.
+  const fs::path out = test::fresh_dir("export_actor");
+  fs::create_directories(out);
+  const fs::path a = out / "a.h5", b = out / "b.h5";
+  auto r = run_cdds("export --actor policies/cdds_default.h5 --arbitration 0:1.5 --guard off "
+                    "--out " + a.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const deploy::ActorModel shipped = deploy::load_actor(std::string(CDDS_SOURCE_DIR) +
+                                                        "/policies/cdds_default.h5");
+  deploy::ActorModel again = deploy::load_actor(a.string());
+  EXPECT_DOUBLE_EQ(again.meta.arbitration_full_range, 0.0);
+  EXPECT_DOUBLE_EQ(again.meta.arbitration_free_range, 1.5);
+  EXPECT_EQ(again.meta.guard.horizon, 0.0);
+  EXPECT_EQ(again.meta.output_filter_alpha, shipped.meta.output_filter_alpha);  // not given
+  ASSERT_EQ(again.W.size(), shipped.W.size());
+  for (size_t i = 0; i < again.W.size(); ++i) {
+    EXPECT_EQ(again.W[i], shipped.W[i]);
+    EXPECT_EQ(again.b[i], shipped.b[i]);
+  }
+  // Its own output again, in place.
+  r = run_cdds("export --actor " + a.string() + " --guard 0.1:0.03 --out " + a.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  again = deploy::load_actor(a.string());
+  EXPECT_DOUBLE_EQ(again.meta.guard.horizon, 0.1);
+  EXPECT_DOUBLE_EQ(again.meta.arbitration_full_range, 0.0);
+  // One source, and --which only with a run; a bad setting writes nothing.
+  for (const std::string& bad :
+       {std::string("--out ") + b.string(),
+        "--actor " + a.string() + " --run " + out.string() + " --out " + b.string(),
+        "--actor " + a.string() + " --which latest --out " + b.string(),
+        "--actor " + a.string() + " --arbitration 2:1 --out " + b.string(),
+        "--actor " + (out / "missing.h5").string() + " --out " + b.string()}) {
+    r = run_cdds("export " + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.output;
+    EXPECT_FALSE(fs::exists(b)) << bad;
+  }
+  fs::remove_all(out);
+}
+
 // (env_steps, best) of every eval.csv row, in order.
 std::vector<std::pair<long, std::string>> best_column(const fs::path& eval_csv) {
   std::stringstream in(test::slurp(eval_csv));

@@ -29,4 +29,9 @@ namespace cdds::train {
 void export_run(const std::string& run_dir, const std::string& out, const std::string& which,
                 const std::string& git_revision, const DeployConfig& overrides = {});
 
+// `cdds export --actor`: an exported actor.h5 again, with `overrides` applied to its deployment
+// settings (the weights, the LiDAR and the chair are kept); validated before it is written.
+// `in` and `out` may be the same file (it is replaced atomically).
+void export_actor(const std::string& in, const std::string& out, const DeployConfig& overrides);
+
 }  // namespace cdds::train
