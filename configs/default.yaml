@@ -13,10 +13,12 @@
 #   12 min on one thread with a second run sharing the machine; 600k passed the corridor doors
 #   less often), exploration noise 0.3 -> 0.02 over the first 300k steps;
 # - deployed (not trained) with a low-pass filter on the commands that fades out near obstacles
-#   and a proximity arbitration that hands the joystick through with nothing within 1.5 m
-#   (trained with either, the policies came out jerkier), and last a footprint guard that
-#   remembers what left the LiDAR's view and keeps the footprint 3 cm off it ("Sixth pass":
-#   no collisions left in the evaluation).
+#   and a proximity arbitration that hands the joystick through with nothing within 1.5 m and
+#   gives the actor a share rising linearly to 1 at contact (trained with either, the policies
+#   came out jerkier), and last a footprint guard that remembers what left the LiDAR's view and
+#   keeps the footprint 3 cm off it ("Sixth pass": no collisions left in the evaluation;
+#   "Seventh pass": the arbitration's share, chosen on the validation worlds over five seeds,
+#   relies on the guard).
 seed: 1
 env:
   worlds:
@@ -54,5 +56,5 @@ checkpoint: {every: 50, snapshot_every: 50000}   # snapshots/ for tools/select_a
 deploy:
   output_filter: 0.8             # alpha of the commands' low-pass filter
   output_filter_fade_range: 1.0  # m: the filter fades out below this nearest LiDAR range
-  arbitration: {full_range: 0.8, free_range: 1.5}   # m: the actor's share 1 -> 0 between them
+  arbitration: {full_range: 0.0, free_range: 1.5}   # m: the actor's share 1 -> 0 between them
   guard: {horizon: 0.1, margin: 0.03, memory: 2.0}  # s held before braking, m kept, m remembered

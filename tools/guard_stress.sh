@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Checks that exported actors stay collision-free under other deployment settings than their own:
-# each ACTOR.h5 is evaluated as it is, with its output filter off and with the user's share of the
-# command starting at the obstacle (arbitration 0:1.5; `cdds export --actor` makes the variants),
-# on the evaluation suite and on the validation suite, with the footprint guard of the actor
-# (give actors exported with a guard). docs/training.md, "Seventh pass", has the results for the
+# each ACTOR.h5 is evaluated as it is, with its output filter off, alone (arbitration off: the
+# actor's command at every range) and with the user's share of the command reaching down to
+# contact (arbitration 0:1.5, the default's since the seventh pass); `cdds export --actor` makes
+# the variants. On the evaluation suite and on the validation suite, with the footprint guard of
+# the actor (give actors exported with a guard). docs/training.md, "Seventh pass", has the results for the
 # shipped policy and two more seeds.
 #
 # Usage: tools/guard_stress.sh OUT ACTOR.h5 [ACTOR.h5 ...] [--runs N] [--val-runs N] [--seed S]
@@ -13,7 +14,7 @@
 #   --seed      the validation runs' base seed (default 11; worlds/eval uses cdds eval's 1)
 #   --cdds      the cdds executable (default build/cdds of this checkout)
 #
-# Outputs in OUT/: actors/<name>[_nofilter|_arb0].h5 (the variants; <name> is the file's name,
+# Outputs in OUT/: actors/<name>[_nofilter|_alone|_arb0].h5 (the variants; <name> is the file's name,
 # lower-cased, other characters than letters and digits as _), eval/ and val/ (cdds eval's
 # outputs) and stress.csv: suite, actor, runs, successes, collisions (one row per suite and
 # variant); the table is printed too. Exit code 0 when no run collided, 1 when one did, 2 on bad
@@ -60,8 +61,9 @@ for actor in "${actors[@]}"; do
   cp "$actor" "$out/actors/$base.h5"
   "$cdds" export --actor "$actor" --output-filter 0 --out "$out/actors/${base}_nofilter.h5" \
     > /dev/null || die "$actor: cannot make its variants (is it an exported actor?)"
+  "$cdds" export --actor "$actor" --arbitration off --out "$out/actors/${base}_alone.h5" > /dev/null
   "$cdds" export --actor "$actor" --arbitration 0:1.5 --out "$out/actors/${base}_arb0.h5" > /dev/null
-  for v in "$base" "${base}_nofilter" "${base}_arb0"; do policies+=("$v"); done
+  for v in "$base" "${base}_nofilter" "${base}_alone" "${base}_arb0"; do policies+=("$v"); done
 done
 controllers=$(IFS=,; echo "${policies[*]}")
 args=()

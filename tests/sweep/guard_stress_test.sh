@@ -11,11 +11,11 @@ expect_rc "stress, one actor unguarded" 1 "$repo/tools/guard_stress.sh" st "$shi
   --runs 3 --val-runs 1 --cdds "$cdds"
 csv=st/stress.csv
 expect_eq "header" "suite,actor,runs,successes,collisions" "$(head -n 1 $csv)"
-expect_eq "rows: 2 suites x 2 actors x 3 variants" 12 "$(($(wc -l < $csv) - 1))"
-expect_eq "variants" "cdds_default cdds_default_nofilter cdds_default_arb0 bare bare_nofilter bare_arb0" \
+expect_eq "rows: 2 suites x 2 actors x 4 variants" 16 "$(($(wc -l < $csv) - 1))"
+expect_eq "variants" "cdds_default cdds_default_nofilter cdds_default_alone cdds_default_arb0 bare bare_nofilter bare_alone bare_arb0" \
   "$(awk -F, '$1 == "eval" { printf "%s%s", sep, $2; sep = " " }' $csv)"
 expect_eq "eval runs: 6 scenarios x 3" 18 "$(csv_field $csv 1 runs)"
-expect_eq "val runs: 5 scenarios x 1" 5 "$(csv_field $csv 7 runs)"
+expect_eq "val runs: 5 scenarios x 1" 5 "$(csv_field $csv 9 runs)"
 expect_eq "the guarded variants never collide" 0 \
   "$(awk -F, '$2 ~ /^cdds_default/ { c += $5 } END { print c + 0 }' $csv)"
 bare=$(awk -F, '$2 ~ /^bare/ { c += $5 } END { print c + 0 }' $csv)
