@@ -282,8 +282,13 @@ StepResult WheelchairEnv::step(const Vec& action) {
                                     std::abs(in.wheel_commands.right - previous_wheels.right)) /
                                        (2.0 * c.control_period)
                                  : 0.0;
-  in.reward = compute_reward(config_->reward, in.collision, in.nearest_distance, v_user_, v_cmd,
-                             omega_user_, omega_cmd, jerk, guard_change);
+  const RewardSpec& rs = config_->reward;
+  const double asymmetry =
+      rs.k_center > 0 ? lateral_asymmetry(sim_->scan().data(), config_->lidar->beams,
+                                          config_->lidar->fov, rs.center_range)
+                      : 0.0;
+  in.reward = compute_reward(rs, in.collision, in.nearest_distance, v_user_, v_cmd, omega_user_,
+                             omega_cmd, jerk, guard_change, asymmetry);
   in.step = steps_;
   in.time = sim_->time();
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "cdds/core/error.hpp"
 
@@ -47,6 +48,31 @@ TEST(Reward, GuardPenaltyChargesTheGuardsChangeOfTheCommand) {
   EXPECT_NEAR(on.r_guard, -1.4, 1e-12);
   EXPECT_NEAR(on.total, off.total - 1.4, 1e-12);
   EXPECT_EQ(compute_reward(s, false, 0.5, 0.6, 0.5, 0.2, 0.1, 0.0, 0.0).r_guard, 0.0);
+}
+
+TEST(Reward, CentringPenaltyChargesTheLateralAsymmetry) {
+  RewardSpec s;
+  const RewardTerms off = compute_reward(s, false, 0.5, 0.6, 0.5, 0.2, 0.1, 0.0, 0.0, 0.1);
+  EXPECT_EQ(off.r_center, 0.0);  // K_m = 0 by default
+  s.k_center = 2.0;
+  const RewardTerms on = compute_reward(s, false, 0.5, 0.6, 0.5, 0.2, 0.1, 0.0, 0.0, 0.1);
+  EXPECT_NEAR(on.r_center, -0.2, 1e-12);
+  EXPECT_NEAR(on.total, off.total - 0.2, 1e-12);
+}
+
+TEST(Reward, LateralAsymmetryComparesTheSidesWithinRange) {
+  // 360 beams over 180 degrees, beam 0 on the right; nothing in view but what is set.
+  std::vector<float> scan(360, 6.0f);
+  auto beam_at = [](double degrees) { return static_cast<int>((degrees + 90.0) * 2.0); };
+  EXPECT_EQ(lateral_asymmetry(scan.data(), 360, M_PI, 0.8), 0.0);
+  scan[beam_at(60)] = 0.30f;  // left, 60 degrees
+  EXPECT_EQ(lateral_asymmetry(scan.data(), 360, M_PI, 0.8), 0.0);  // the right side is open
+  scan[beam_at(-45)] = 0.45f;  // right, 45 degrees
+  EXPECT_NEAR(lateral_asymmetry(scan.data(), 360, M_PI, 0.8), 0.15, 1e-6);
+  scan[beam_at(-10)] = 0.10f;  // straight ahead-ish: not a side
+  EXPECT_NEAR(lateral_asymmetry(scan.data(), 360, M_PI, 0.8), 0.15, 1e-6);
+  EXPECT_EQ(lateral_asymmetry(scan.data(), 360, M_PI, 0.4), 0.0);  // 0.45 m is beyond range
+  EXPECT_EQ(lateral_asymmetry(scan.data(), 360, 2.0, 0.8), 0.0);  // the scan misses the sides
 }
 
 TEST(Reward, SmallSpeedErrorIsCappedByEpsilon) {

@@ -11,7 +11,10 @@
 // with l, r the wheel speed references of this step and the previous one. And with the footprint
 // guard in training (env.guard), a penalty for the guard's interventions, also off by default:
 //   r -= K_g G,  G = |V_guarded - V| / v_max + |Omega_guarded - Omega| / omega_max
-// with (V, Omega) the command before the guard, so that the policy learns not to need it.
+// with (V, Omega) the command before the guard, so that the policy learns not to need it. And a
+// centring penalty, off by default, for lining up with a door or hallway before reaching it:
+//   r -= K_m |d_l - d_r|  when both d_l and d_r are below center_range
+// with d_l, d_r the least LiDAR ranges 30-90 degrees to the left and to the right.
 #pragma once
 
 #include "cdds/io/yaml_reader.hpp"
@@ -34,6 +37,8 @@ struct RewardSpec {
   double theta = 1.0;     // weight of R_omega; default 1
   double k_jerk = 0.0;    // s^2/rad, K_j of the jerk penalty; 0 = off (default)
   double k_guard = 0.0;   // K_g of the guard-intervention penalty; 0 = off (default)
+  double k_center = 0.0;  // 1/m, K_m of the centring penalty; 0 = off (default)
+  double center_range = 0.8;  // m, both sides nearer than this for the penalty; default 0.8
 };
 
 // Reads a `reward:` mapping and calls r.finish().
@@ -45,13 +50,20 @@ struct RewardTerms {
   double r_omega = 0;  // Eq. 8
   double r_jerk = 0;   // -K_j J, the jerk penalty (0 when off)
   double r_guard = 0;  // -K_g G, the guard-intervention penalty (0 when off)
+  double r_center = 0;  // -K_m |d_l - d_r|, the centring penalty (0 when off)
   double total = 0;    // Eq. 5
 };
 
 // d in m; speeds in m/s and rad/s; jerk J in rad/s^2 (0 on an episode's first step); guard G
-// the guard's normalised change of the command (0 without a guard).
+// the guard's normalised change of the command (0 without a guard); asymmetry |d_l - d_r| (m,
+// 0 unless both sides are within center_range; lateral_asymmetry computes it).
 RewardTerms compute_reward(const RewardSpec& s, bool collision, double d, double v_user,
                            double v_cmd, double omega_user, double omega_cmd, double jerk = 0.0,
-                           double guard = 0.0);
+                           double guard = 0.0, double asymmetry = 0.0);
+
+// |d_l - d_r| of the centring penalty for a scan of `beams` ranges over `fov` rad (beam 0 on the
+// right), or 0 when either side has nothing within `range` m or the scan does not reach 90
+// degrees to a side.
+double lateral_asymmetry(const float* ranges, int beams, double fov, double range);
 
 }  // namespace cdds::env
