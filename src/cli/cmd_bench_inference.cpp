@@ -104,18 +104,20 @@ void run_bench_inference(const BenchInferenceOptions& o) {
   const deploy::PolicyMeta& meta = policy.meta();
 
   // A pool of random scans and speeds, cycled through, so that no call sees the same input as
-  // the one before.
+  // the one before. Ranges from range_min on, as a LiDAR reports them (below it, the guard
+  // would take every scan as touching and search all its candidates at every call).
   constexpr int kInputs = 64;
   Rng rng(derive_seed(o.seed, 1));
   const int beams = meta.lidar_beams;
   std::vector<float> scans(static_cast<size_t>(kInputs) * static_cast<size_t>(beams));
   for (float& r : scans) {
-    r = static_cast<float>(rng.uniform(0.0, 1.1 * meta.lidar_range_max));
+    r = static_cast<float>(rng.uniform(meta.lidar_range_min, 1.1 * meta.lidar_range_max));
   }
   std::vector<double> speeds(4 * kInputs);
   for (double& s : speeds) s = rng.uniform(-1.0, 1.0);
 
   double sink = 0;
+  long calls = 0, guarded = 0;  // act_scan calls, and those whose command the guard changed
   auto call = [&](int k) {
     const int i = k % kInputs;
     const double* s = &speeds[static_cast<size_t>(4 * i)];
@@ -124,6 +126,8 @@ void run_bench_inference(const BenchInferenceOptions& o) {
                         s[0] * meta.v_max, s[1] * meta.omega_max, s[2] * meta.v_max,
                         s[3] * meta.omega_max);
     sink += c.v_ref + c.omega_ref;
+    ++calls;
+    guarded += policy.guarded();
   };
 
   std::printf("cdds bench inference: one act_scan call (%d beams -> %d bins -> actor -> Eq. 4), "
@@ -170,6 +174,11 @@ void run_bench_inference(const BenchInferenceOptions& o) {
               median(&Stats::cpu_ms));
   std::printf("(wall-clock figures include preemption: on a loaded machine mean, std and p99 "
               "exceed the CPU cost)\n");
+  if (meta.guard.horizon > 0) {
+    std::printf("footprint guard: changed %.1f %% of the commands (random scans: a worst case; "
+                "a changed command costs a search of its candidates)\n",
+                100.0 * static_cast<double>(guarded) / static_cast<double>(calls));
+  }
   std::printf("paper Table 3, PC (CPU only, TFLite): 0.098 +- 0.038 ms; target here: mean < 0.05 ms "
               "for the paper-sized actor\n");
   if (!std::isfinite(sink)) throw RuntimeError("bench inference: the actor produced non-finite output");

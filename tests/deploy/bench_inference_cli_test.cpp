@@ -53,6 +53,18 @@ TEST(BenchInferenceCli, TimesASavedActor) {
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("25-32-2 (relu,tanh)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(path.string()), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("footprint guard"), std::string::npos) << r.output;  // it has none
+}
+
+TEST(BenchInferenceCli, SaysHowOftenTheGuardActed) {
+  const std::string shipped = std::string(CDDS_SOURCE_DIR) + "/policies/cdds_default.h5";
+  const Result r = run_cdds("bench inference --policy " + shipped + " --calls 200");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const size_t at = r.output.find("footprint guard: changed ");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  const double percent = std::stod(r.output.substr(at + 25));
+  EXPECT_GT(percent, 0.0) << r.output;  // random scans put points next to the chair
+  EXPECT_LE(percent, 100.0) << r.output;
 }
 
 TEST(BenchInferenceCli, BadArgumentsExitWithCodeTwo) {
