@@ -114,8 +114,11 @@ void FootprintGuard::advance(double v, double omega) {
   const double radius = chair_.wheel_radius, d = chair_.half_track;
   const double left0 = (v_ - omega_ * d) / radius, right0 = (v_ + omega_ * d) / radius;
   const double left1 = (v - omega * d) / radius, right1 = (v + omega * d) / radius;
-  const double ref_left = (command_v_ - command_omega_ * d) / radius;
-  const double ref_right = (command_v_ + command_omega_ * d) / radius;
+  const double limit = chair_.wheel_speed_max;  // the motors clamp their references to it
+  const double ref_left =
+      std::min(std::max((command_v_ - command_omega_ * d) / radius, -limit), limit);
+  const double ref_right =
+      std::min(std::max((command_v_ + command_omega_ * d) / radius, -limit), limit);
   const int steps = chair_.motor_steps;
   const double h = period / steps;
   // Where the motor model ends, so that its path can be corrected to end at the measurement.
