@@ -14,6 +14,7 @@ constexpr double kPointSpacing = kPi / 180;  // rad, widest beam group of one st
 constexpr double kCell = 0.01;               // m, de-duplication cell
 constexpr double kFloor = 0.01;              // m, but no command brings it closer than this
 constexpr double kTooClose = 0.001;         // m off the footprint, where a too-close return goes
+constexpr double kJoin = 0.15;  // m: neighbouring returns closer than this are one surface
 constexpr double kSeeThrough = 0.05;         // m, a beam this much beyond a point clears it
 constexpr size_t kMaxPoints = 16384;         // points remembered at most (the newest kept)
 // The footprint may move at most this fraction of the margin between two prediction samples.
@@ -160,7 +161,11 @@ void FootprintGuard::observe(const float* ranges, double v_chair, double omega_c
   next_x_.clear();
   next_y_.clear();
 
-  // This scan's returns first: they win their cells.
+  // This scan's returns first: they win their cells. Two neighbouring returns closer than
+  // kJoin are taken as one surface, filled in every kCell: a wall seen at a glancing angle has
+  // its returns centimetres apart, and a footprint corner could otherwise pass between them.
+  bool has_last = false;
+  double last_x = 0, last_y = 0;  // the previous group's return, chair frame
   for (int first = 0; first < ctx_.beams; first += stride_) {
     int best = -1;
     for (int i = first; i < std::min(first + stride_, ctx_.beams); ++i) {
@@ -168,13 +173,28 @@ void FootprintGuard::observe(const float* ranges, double v_chair, double omega_c
       if (!(r < ctx_.range_max)) continue;  // no return, +inf or NaN
       if (best < 0 || r < ranges[best]) best = i;
     }
-    if (best < 0) continue;
+    if (best < 0) {
+      has_last = false;
+      continue;
+    }
     const double a = -ctx_.fov / 2 + (best + 0.5) * ctx_.fov / ctx_.beams;
     // (The scan is float: its clipped ranges may sit a rounding above the double range_min.)
     const double range = ranges[best] > ctx_.range_min + 1e-6 ? ranges[best] : too_close(a);
     const double px = chair_.lidar_x + range * std::cos(a);
     const double py = chair_.lidar_y + range * std::sin(a);
+    const double gap = std::hypot(px - last_x, py - last_y);
+    if (has_last && gap < kJoin) {
+      const int pieces = static_cast<int>(std::ceil(gap / kCell));
+      for (int j = 1; j < pieces; ++j) {
+        const double qx = last_x + (px - last_x) * j / pieces;
+        const double qy = last_y + (py - last_y) * j / pieces;
+        keep(x_ + c * qx - s * qy, y_ + s * qx + c * qy);
+      }
+    }
     keep(x_ + c * px - s * py, y_ + s * px + c * py);
+    has_last = true;
+    last_x = px;
+    last_y = py;
   }
   // Then the remembered points this scan neither moved out of memory nor saw through.
   const double memory2 = spec_.memory * spec_.memory;

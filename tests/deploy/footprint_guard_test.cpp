@@ -207,6 +207,27 @@ TEST(FootprintGuard, IgnoresRememberedPointsInsideTheFootprint) {
   EXPECT_LT(v, 1.0);
 }
 
+TEST(FootprintGuard, FillsInASurfaceBetweenNeighbouringReturnsButNotADoor) {
+  // A wall along the chair's left, seen at a glancing angle: its returns, one per degree, are
+  // up to 6 cm apart; filled in, the wall is there every centimetre.
+  const std::vector<Segment> side = {{0.6, 0.45, 1.6, 0.45}};
+  FootprintGuard g = make_guard(0.1, 0.03);
+  g.observe(scan_of(side, 0, 0, 0).data(), 0, 0);
+  int returns = 0;
+  for (int a = 0; a < 180; ++a) {  // the 1-degree groups whose beams hit the wall
+    const double bearing = (a + 0.5 - 90) * kPi / 180;
+    if (bearing > 0 && std::atan2(0.45, 1.6 - 0.55) < bearing &&
+        bearing < std::atan2(0.45, 0.6 - 0.55))
+      ++returns;
+  }
+  EXPECT_GT(g.remembered(), returns + 20) << returns;  // the joins' points, a cell apart
+  // A 0.81 m door 0.5 m ahead stays open: straight through keeps 5 cm a side.
+  const std::vector<Segment> door = {{1.05, -3, 1.05, -0.405}, {1.05, 0.405, 1.05, 3}};
+  FootprintGuard d = make_guard(0.1, 0.03);
+  d.observe(scan_of(door, 0, 0, 0).data(), 0.3, 0);
+  EXPECT_GT(d.predicted_clearance(0.3, 0), 0.04);
+}
+
 TEST(FootprintGuard, TakesAReturnClippedToTheMinimumRangeAsTouching) {
   // A wall 2 cm ahead of the LiDAR on the front edge; the LiDAR cannot measure below 5 cm and
   // reports 5 cm on every beam that hits it that close.

@@ -13,7 +13,8 @@
 //     speeds). Between two motor updates the chair moves as the simulator moves it: straight
 //     along the heading it had, while the heading turns at the constant rate.
 //  2. The scan's returns (ranges below range_max; the minimum of each group of beams spanning
-//     at most 1 degree) join the remembered points, in the odometry frame. A return at
+//     at most 1 degree) join the remembered points, in the odometry frame; two neighbouring
+//     returns less than 15 cm apart are one surface, filled in every centimetre. A return at
 //     range_min is something at most that close: it is placed 1 mm outside the footprint
 //     along its beam, not at range_min. A remembered point
 //     is forgotten once it is more than `memory` metres from O, or when this scan sees
