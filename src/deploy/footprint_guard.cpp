@@ -45,6 +45,14 @@ void move(double v, double omega, double dt, double* x, double* y, double* theta
   *theta += omega * dt;
 }
 
+// The wheel speed references (rad/s) of a command (m/s, rad/s), clamped as the motors clamp
+// them: w_R = (V + Omega d) / R, w_L = (V - Omega d) / R.
+void wheel_references(double v, double omega, const ChairModel& c, double* left, double* right) {
+  const double limit = c.wheel_speed_max;
+  *left = std::min(std::max((v - omega * c.half_track) / c.wheel_radius, -limit), limit);
+  *right = std::min(std::max((v + omega * c.half_track) / c.wheel_radius, -limit), limit);
+}
+
 // One wheel's next speed (rad/s) under the motor model: first-order lag toward the reference,
 // the change limited to accel * dt, the speed to [-speed_max, speed_max].
 double respond(double w, double reference, const ChairModel& c, double dt) {
@@ -115,11 +123,8 @@ void FootprintGuard::advance(double v, double omega) {
   const double radius = chair_.wheel_radius, d = chair_.half_track;
   const double left0 = (v_ - omega_ * d) / radius, right0 = (v_ + omega_ * d) / radius;
   const double left1 = (v - omega * d) / radius, right1 = (v + omega * d) / radius;
-  const double limit = chair_.wheel_speed_max;  // the motors clamp their references to it
-  const double ref_left =
-      std::min(std::max((command_v_ - command_omega_ * d) / radius, -limit), limit);
-  const double ref_right =
-      std::min(std::max((command_v_ + command_omega_ * d) / radius, -limit), limit);
+  double ref_left = 0, ref_right = 0;
+  wheel_references(command_v_, command_omega_, chair_, &ref_left, &ref_right);
   const int steps = chair_.motor_steps;
   const double h = period / steps;
   // Where the motor model ends, so that its path can be corrected to end at the measurement.
@@ -253,10 +258,8 @@ int FootprintGuard::predict(double v, double omega) const {
   // Wheel speeds (rad/s) from (V, Omega): w_R = (V + Omega d) / R, w_L = (V - Omega d) / R.
   double right = (v_ + omega_ * c.half_track) / c.wheel_radius;
   double left = (v_ - omega_ * c.half_track) / c.wheel_radius;
-  const double hold_right = std::min(std::max((v + omega * c.half_track) / c.wheel_radius,
-                                              -c.wheel_speed_max), c.wheel_speed_max);
-  const double hold_left = std::min(std::max((v - omega * c.half_track) / c.wheel_radius,
-                                             -c.wheel_speed_max), c.wheel_speed_max);
+  double hold_left = 0, hold_right = 0;
+  wheel_references(v, omega, c, &hold_left, &hold_right);
   double x = 0, y = 0, th = 0;
   int n = 0;
   for (int k = 0; n + per_update <= kMaxSamples; ++k) {

@@ -29,8 +29,8 @@ Policy::Policy(ActorModel model) : model_(std::move(model)) {
   bins_.assign(static_cast<size_t>(model_.meta.lidar_bins), 0.0f);
   const PolicyMeta& m = model_.meta;
   guard_ = FootprintGuard(m.guard, m.chair,
-                          {m.lidar_beams, m.lidar_fov, m.lidar_range_max, m.lidar_range_min, m.control_period,
-                           m.v_max, m.omega_max});
+                          {m.lidar_beams, m.lidar_fov, m.lidar_range_max, m.lidar_range_min,
+                           m.control_period, m.v_max, m.omega_max});
 }
 
 Policy Policy::load(const std::string& path) { return Policy(load_actor(path)); }

@@ -68,6 +68,11 @@ deploy::ActorModel make_actor_model(const nn::Mlp& actor, const RunConfig& confi
 
 namespace cdds::train {
 
+void export_actor(const std::string& in, const std::string& out, const DeployConfig& overrides) {
+  deploy::ActorModel model = deploy::load_actor(in);
+  apply(overrides, &model.meta);
+  deploy::save_actor(out, model);
+}
 
 void export_run(const std::string& run_dir, const std::string& out, const std::string& which,
                 const std::string& git_revision, const DeployConfig& overrides) {
@@ -82,9 +87,7 @@ void export_run(const std::string& run_dir, const std::string& out, const std::s
                        (which == "best" ? " yet (it is written at the first evaluation); use "
                                           "--which latest"
                                         : " (tools/select_actor.sh writes it)"));
-    deploy::ActorModel model = deploy::load_actor(file.string());
-    apply(overrides, &model.meta);
-    deploy::save_actor(out, model);
+    export_actor(file.string(), out, overrides);
     return;
   }
   if (which != "latest")
@@ -105,11 +108,4 @@ void export_run(const std::string& run_dir, const std::string& out, const std::s
   apply(overrides, &model.meta);
   deploy::save_actor(out, model);
 }
-
-void export_actor(const std::string& in, const std::string& out, const DeployConfig& overrides) {
-  deploy::ActorModel model = deploy::load_actor(in);
-  apply(overrides, &model.meta);
-  deploy::save_actor(out, model);
-}
-
 }  // namespace cdds::train
