@@ -57,4 +57,5 @@ deploy:
   output_filter: 0.8             # alpha of the commands' low-pass filter
   output_filter_fade_range: 1.0  # m: the filter fades out below this nearest LiDAR range
   arbitration: {full_range: 0.0, free_range: 1.5}   # m: the actor's share 1 -> 0 between them
-  guard: {horizon: 0.1, margin: 0.03, memory: 2.0}  # s held before braking, m kept, m remembered
+  guard: {horizon: 0.1, margin: 0.03, memory: 2.0,  # s held before braking, m kept, m remembered
+          backup_after: 0.3, backup_distance: 0.3, backup_speed: 0.25}  # held s, m, m/s back

@@ -1,6 +1,7 @@
 // cdds export: the actor of a run in the deployment format (docs/formats.md).
 #include <cmath>
 #include <cstdio>
+#include <array>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -82,12 +83,31 @@ deploy::GuardSpec parse_guard(const std::string& text) {
   return g;
 }
 
+// "AFTER:DISTANCE:SPEED" (s, m, m/s) within the back-up's ranges, or "off" (AFTER 0).
+std::array<double, 3> parse_backup(const std::string& text) {
+  if (text == "off") return {0.0, deploy::GuardSpec{}.backup_distance, deploy::GuardSpec{}.backup_speed};
+  const size_t first = text.find(':');
+  const size_t second = first == std::string::npos ? first : text.find(':', first + 1);
+  std::optional<double> after, distance, speed;
+  if (second != std::string::npos) {
+    after = parse_number(text.substr(0, first));
+    distance = parse_number(text.substr(first + 1, second - first - 1));
+    speed = parse_number(text.substr(second + 1));
+  }
+  if (!after || !distance || !speed || !(*after > 0 && *after <= 10) ||
+      !(*distance >= 0 && *distance <= 2) || !(*speed > 0 && *speed <= 10)) {
+    throw InputError("--backup: expected AFTER:DISTANCE:SPEED with 0 < AFTER <= 10 s, "
+                     "0 <= DISTANCE <= 2 m and 0 < SPEED <= 10 m/s, or off; got \"" + text + "\"");
+  }
+  return {*after, *distance, *speed};
+}
+
 }  // namespace
 
 void register_export(CLI::App& app) {
   struct Options {
     std::string run, actor, out, which = "best";
-    std::string output_filter, arbitration, guard;
+    std::string output_filter, arbitration, guard, backup;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -97,7 +117,7 @@ void register_export(CLI::App& app) {
   CLI::Option* actor = cmd->add_option(
       "--actor", opt->actor,
       "An exported actor.h5 instead of a run: written again with the deployment settings "
-      "given (--output-filter, --arbitration, --guard), its weights unchanged");
+      "given (--output-filter, --arbitration, --guard, --backup), its weights unchanged");
   run->excludes(actor);
   actor->excludes(run);
   cmd->add_option("--out", opt->out, "Output file")->required();
@@ -115,7 +135,11 @@ void register_export(CLI::App& app) {
   cmd->add_option("--guard", opt->guard,
                   "HORIZON:MARGIN[:MEMORY] (s, m, m) or off: the footprint guard of the exported "
                   "actor (docs/formats.md, \"Footprint guard\"), instead of the config's "
-                  "deploy.guard");
+                  "deploy.guard (with no back-up unless --backup)");
+  cmd->add_option("--backup", opt->backup,
+                  "AFTER:DISTANCE:SPEED (s, m, m/s) or off: the guard backs up DISTANCE at SPEED, "
+                  "steered by the user, once it has held the chair AFTER seconds against a "
+                  "forward command (docs/formats.md, \"Footprint guard\")");
   cmd->callback([opt, run, actor, cmd] {
     if (run->count() == 0 && actor->count() == 0)
       throw InputError("export: give --run DIR or --actor FILE");
@@ -130,6 +154,7 @@ void register_export(CLI::App& app) {
     }
     if (!opt->arbitration.empty()) o.arbitration = parse_arbitration(opt->arbitration);
     if (!opt->guard.empty()) o.guard = parse_guard(opt->guard);
+    if (!opt->backup.empty()) o.backup = parse_backup(opt->backup);
     if (actor->count() > 0) {
       train::export_actor(opt->actor, opt->out, o);
       std::printf("wrote %s (the actor of %s)\n", opt->out.c_str(), opt->actor.c_str());

@@ -1,5 +1,6 @@
 #include "cdds/control/policy_controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <utility>
@@ -10,7 +11,13 @@ namespace cdds::control {
 
 PolicyController::PolicyController(deploy::Policy policy, std::string source,
                                    const SpeedLimits& limits)
-    : policy_(std::move(policy)), source_(std::move(source)), limits_(limits) {}
+    : policy_(std::move(policy)), source_(std::move(source)), limits_(limits) {
+  // A guard that backs up (footprint_guard.hpp, step 6) commands reverse at its back-up speed.
+  const deploy::GuardSpec& g = policy_.meta().guard;
+  if (g.horizon > 0 && g.backup_after > 0) {
+    limits_.v_reverse = std::max(limits_.v_reverse, g.backup_speed);
+  }
+}
 
 PolicyController PolicyController::load(const std::string& path, const SpeedLimits& limits) {
   return PolicyController(deploy::Policy::load(path), path, limits);

@@ -118,6 +118,17 @@ void validate_meta(const PolicyMeta& m, const std::string& source) {
   if (!(g.memory >= 0 && g.memory <= 20)) {
     bad(source, "meta/guard_memory", "must be in [0, 20] m, got " + number(g.memory));
   }
+  if (!(g.backup_after >= 0 && g.backup_after <= 10)) {
+    bad(source, "meta/guard_backup_after",
+        "must be in [0, 10] s (0 = never), got " + number(g.backup_after));
+  }
+  if (!(g.backup_distance >= 0 && g.backup_distance <= 2)) {
+    bad(source, "meta/guard_backup_distance", "must be in [0, 2] m, got " + number(g.backup_distance));
+  }
+  if (!(g.backup_speed > 0 && g.backup_speed <= m.v_max)) {
+    bad(source, "meta/guard_backup_speed",
+        "must be in (0, v_max = " + number(m.v_max) + "] m/s, got " + number(g.backup_speed));
+  }
   const ChairModel& ch = m.chair;
   const std::pair<const char*, double> positive[] = {
       {"meta/chair_length", ch.length},        {"meta/chair_width", ch.width},
@@ -153,10 +164,13 @@ void validate_meta(const PolicyMeta& m, const std::string& source) {
 template <class Meta>
 auto guard_items(Meta& m) {
   using Ptr = decltype(&m.guard.horizon);
-  return std::array<std::pair<const char*, Ptr>, 12>{{
+  return std::array<std::pair<const char*, Ptr>, 15>{{
       {"meta/guard_horizon", &m.guard.horizon},
       {"meta/guard_margin", &m.guard.margin},
       {"meta/guard_memory", &m.guard.memory},
+      {"meta/guard_backup_after", &m.guard.backup_after},
+      {"meta/guard_backup_distance", &m.guard.backup_distance},
+      {"meta/guard_backup_speed", &m.guard.backup_speed},
       {"meta/chair_length", &m.chair.length},
       {"meta/chair_width", &m.chair.width},
       {"meta/lidar_mount_x", &m.chair.lidar_x},

@@ -22,6 +22,10 @@ constexpr double kSampleFraction = 0.5;
 constexpr int kMaxSamples = 1000;  // prediction samples at most
 constexpr int kMaxPerUpdate = 5;   // prediction samples per motor update, at most
 constexpr double kStopped = 1e-3;        // rad/s: a wheel speed the prediction counts as stopped
+// Back-up (step 6): a command asks to go forward above this share of v_max; the chair is at
+// rest below this measured speed (m/s).
+constexpr double kForwardShare = 0.05;
+constexpr double kAtRest = 0.02;
 
 // Moves the pose (x, y, theta) along the arc of constant (v, omega) for dt seconds.
 void integrate(double v, double omega, double dt, double* x, double* y, double* theta) {
@@ -92,6 +96,9 @@ void FootprintGuard::clear() {
   v_ = omega_ = 0;
   has_command_ = false;
   command_v_ = command_omega_ = 0;
+  blocked_ = backup_left_ = 0;
+  backed_up_ = false;
+  driven_ = 0;
   work_x_.clear();
   work_y_.clear();
 }
@@ -157,7 +164,10 @@ double FootprintGuard::too_close(double bearing) const {
 
 void FootprintGuard::observe(const float* ranges, double v_chair, double omega_chair) {
   if (!enabled()) return;
-  if (has_speeds_) advance(v_chair, omega_chair);
+  if (has_speeds_) {
+    advance(v_chair, omega_chair);
+    driven_ = std::max(0.0, driven_ + (v_ + v_chair) / 2 * ctx_.control_period);
+  }
   v_ = v_chair;
   omega_ = omega_chair;
   has_speeds_ = true;
@@ -312,20 +322,55 @@ double FootprintGuard::predicted_clearance(double v, double omega, double floor)
   return std::sqrt(best2);
 }
 
-bool FootprintGuard::apply(double* v, double* omega) {
-  const bool changed = choose(v, omega);
+bool FootprintGuard::apply(double* v, double* omega, double v_user, double omega_user) {
+  const bool forward = v_user > kForwardShare * ctx_.v_max;
+  if (!forward) backup_left_ = 0;  // the user let go: no back-up
+  backed_up_ = backup_left_ > 0 && back_up(omega_user, v, omega);
+  const bool changed = backed_up_ || choose(v, omega);
+  // Step 6: count the periods the chair stays at rest while the user asks to go forward.
+  const bool held = forward && std::abs(v_) < kAtRest && *v < kAtRest;
+  blocked_ = held && spec_.backup_after > 0 ? blocked_ + 1 : 0;
+  const double period = ctx_.control_period;
+  if (blocked_ > 0 && blocked_ * period >= spec_.backup_after - 1e-9) {
+    // Only back where the LiDAR has seen: what the footprint covers now was ahead of it once
+    // the chair has driven its length.
+    blocked_ = 0;
+    const double distance = std::min(spec_.backup_distance, driven_ - chair_.length);
+    backup_left_ = std::max(
+        0, static_cast<int>(std::floor(distance / (spec_.backup_speed * period) + 1e-9)));
+  }
   has_command_ = true;
   command_v_ = *v;
   command_omega_ = *omega;
   return changed;
 }
 
-bool FootprintGuard::choose(double* v, double* omega) const {
+bool FootprintGuard::back_up(double omega_user, double* v, double* omega) {
   if (!enabled() || work_x_.empty()) return false;
+  const double need = needed_clearance();
+  const double steer = std::min(std::max(omega_user, -ctx_.omega_max), ctx_.omega_max);
+  for (double w : {steer, 0.0}) {
+    if (predicted_clearance(-spec_.backup_speed, w, need) >= need) {
+      *v = -spec_.backup_speed;
+      *omega = w;
+      --backup_left_;
+      return true;
+    }
+  }
+  backup_left_ = 0;
+  return false;
+}
+
+double FootprintGuard::needed_clearance() const {
   // Keep the margin; inside it, keep half the clearance there is, and never come closer than
   // kFloor (or than now, if closer already).
   const double now = clearance_now();
-  const double need = std::min(spec_.margin, std::max(now / 2, std::min(now, kFloor)));
+  return std::min(spec_.margin, std::max(now / 2, std::min(now, kFloor)));
+}
+
+bool FootprintGuard::choose(double* v, double* omega) const {
+  if (!enabled() || work_x_.empty()) return false;
+  const double need = needed_clearance();
   if (predicted_clearance(*v, *omega, need) >= need) return false;
 
   constexpr std::array<double, 5> kScales = {1.0, 0.75, 0.5, 0.25, 0.0};

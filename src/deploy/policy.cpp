@@ -110,7 +110,7 @@ Command Policy::act_scan(const float* ranges, int n, double v_user, double omega
            static_cast<float>(m.lidar_range_max), bins_.data());
   Command c = finish(bins_.data(), v_user, omega_user, v_chair, omega_chair);
   guard_.observe(ranges, v_chair, omega_chair);
-  guarded_ = guard_.apply(&c.v_ref, &c.omega_ref);
+  guarded_ = guard_.apply(&c.v_ref, &c.omega_ref, v_user, omega_user);
   return c;
 }
 

@@ -27,6 +27,9 @@ deploy::GuardSpec parse_guard(io::MapReader& r) {
   g.horizon = r.get_in<double>("horizon", deploy::kGuardHorizon, 0.0, 10.0);
   g.margin = r.get_in<double>("margin", g.margin, 0.0, 1.0);
   g.memory = r.get_in<double>("memory", g.memory, 0.0, 20.0);
+  g.backup_after = r.get_in<double>("backup_after", g.backup_after, 0.0, 10.0);
+  g.backup_distance = r.get_in<double>("backup_distance", g.backup_distance, 0.0, 2.0);
+  g.backup_speed = r.get_in<double>("backup_speed", g.backup_speed, 1e-3, 10.0);
   r.finish();
   return g;
 }
@@ -258,7 +261,7 @@ StepResult WheelchairEnv::step(const Vec& action) {
     omega_cmd = w * omega_cmd + (1 - w) * omega_user_;
   }
   const double v_unguarded = v_cmd, omega_unguarded = omega_cmd;
-  guard_.apply(&v_cmd, &omega_cmd);  // as deploy::Policy::act_scan, last
+  guard_.apply(&v_cmd, &omega_cmd, v_user_, omega_user_);  // as deploy::Policy::act_scan, last
   const double guard_change = std::abs(v_cmd - v_unguarded) / c.v_max +
                               std::abs(omega_cmd - omega_unguarded) / c.omega_max;
   const sim::WheelCommands previous_wheels = info_.wheel_commands;

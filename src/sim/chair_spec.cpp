@@ -11,6 +11,7 @@ ChairSpec parse_chair(io::MapReader& r) {
   c.wheel_radius = r.get_in<double>("wheel_radius", c.wheel_radius, 0.01, 2.0);
   c.d = r.get_in<double>("d", c.d, 0.01, 5.0);
   c.v_max = r.get_in<double>("v_max", c.v_max, 0.01, 10.0);
+  c.v_reverse = r.get_in<double>("v_reverse", c.v_reverse, 0.0, 10.0);
   c.omega_max = r.get_in<double>("omega_max", c.omega_max, 0.01, 20.0);
   c.motor_tau = r.get_in<double>("motor_tau", c.motor_tau, 0.0, 10.0);
   c.accel_max = r.get_in<double>("accel_max", c.accel_max, 0.01, 1e6);

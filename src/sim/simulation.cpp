@@ -225,7 +225,7 @@ void Simulation::do_reset(uint64_t seed, const Pose* given) {
 
 void Simulation::step(double v_ref, double omega_ref) {
   const ChairSpec& c = *chair_spec_;
-  v_ref = std::clamp(v_ref, 0.0, c.v_max);
+  v_ref = std::clamp(v_ref, -c.v_reverse, c.v_max);
   omega_ref = std::clamp(omega_ref, -c.omega_max, c.omega_max);
   // Eqs. 1-2 inverted: w_R - w_L = 2 d Omega / R, w_R + w_L = 2 V / R.
   commands_.right = std::clamp((v_ref + omega_ref * c.d) / c.wheel_radius, -c.wheel_speed_max,

@@ -15,6 +15,13 @@ void apply(const DeployConfig& o, deploy::PolicyMeta* m) {
     m->arbitration_free_range = o.arbitration->second;
   }
   if (o.guard) m->guard = *o.guard;
+  if (o.backup) {
+    if ((*o.backup)[0] > 0 && !(m->guard.horizon > 0))
+      throw InputError("--backup: the actor has no footprint guard to back up with (give --guard)");
+    m->guard.backup_after = (*o.backup)[0];
+    m->guard.backup_distance = (*o.backup)[1];
+    m->guard.backup_speed = (*o.backup)[2];
+  }
 }
 
 }  // namespace

@@ -60,6 +60,31 @@ TEST(PolicyController, ClipsToItsOwnSpeedLimits) {
   EXPECT_DOUBLE_EQ(out.omega_ref, 0.1);
 }
 
+TEST(PolicyController, LetsItsGuardsBackUpThroughTheSpeedLimits) {
+  // After 1.5 m in the open, a wall 5 mm ahead and the user pushing on: the guard holds the
+  // chair 0.3 s, then backs up at 0.25 m/s, below the default limits' 0 m/s of reverse.
+  // Without a back-up: held.
+  const LidarGeometry lidar;
+  const std::vector<float> free = testing::free_scan(lidar);
+  std::vector<float> wall = free;
+  testing::add_segment(wall, lidar, 0.005, -3.0, 0.005, 3.0);
+  for (const double after : {0.3, 0.0}) {
+    deploy::ActorModel m = hand_made_actor();
+    m.meta.guard = {0.1, 0.03, 2.0, after, 0.3, 0.25};
+    PolicyController c(deploy::Policy(m), "guarded");
+    for (int k = 0; k < 30; ++k) {
+      ControlInput in = input(free, 0.5, 0.0);
+      in.v_chair = 0.5;
+      c.act(in);
+    }
+    std::vector<double> v;
+    for (int k = 0; k < 4; ++k) v.push_back(c.act(input(wall, 0.5, 0.0)).v_ref);
+    EXPECT_EQ(v[0], 0.0);
+    EXPECT_EQ(v[2], 0.0);
+    EXPECT_EQ(v[3], after > 0 ? -0.25 : 0.0) << after;
+  }
+}
+
 TEST(PolicyController, AScanFromAnotherLidarIsAnInputError) {
   PolicyController c(deploy::Policy(hand_made_actor()), "actor.h5");
   LidarGeometry other;

@@ -170,7 +170,7 @@ TEST_F(ActorModelTest, ObservationHistoryRoundTripsAndIsValidated) {
 
 TEST_F(ActorModelTest, GuardAndChairRoundTripAndAreValidated) {
   ActorModel m = model_;
-  m.meta.guard = {0.2, 0.04, 1.5};
+  m.meta.guard = {0.2, 0.04, 1.5, 0.4, 0.25, 0.2};
   m.meta.chair.length = 1.2;
   m.meta.chair.half_track = 0.3;
   m.meta.chair.wheel_accel_max = 5;
@@ -182,6 +182,9 @@ TEST_F(ActorModelTest, GuardAndChairRoundTripAndAreValidated) {
   EXPECT_EQ(back.meta.guard.horizon, 0.2);
   EXPECT_EQ(back.meta.guard.margin, 0.04);
   EXPECT_EQ(back.meta.guard.memory, 1.5);
+  EXPECT_EQ(back.meta.guard.backup_after, 0.4);
+  EXPECT_EQ(back.meta.guard.backup_distance, 0.25);
+  EXPECT_EQ(back.meta.guard.backup_speed, 0.2);
   EXPECT_EQ(back.meta.chair.length, 1.2);
   EXPECT_EQ(back.meta.chair.half_track, 0.3);
   EXPECT_EQ(back.meta.chair.wheel_accel_max, 5);
@@ -191,6 +194,7 @@ TEST_F(ActorModelTest, GuardAndChairRoundTripAndAreValidated) {
   EXPECT_EQ(old.meta.guard.horizon, 0.0);
   EXPECT_EQ(old.meta.chair.width, 0.7);
   EXPECT_EQ(old.meta.chair.motor_steps, 4);
+  EXPECT_EQ(old.meta.guard.backup_after, 0.0);  // and no back-up
   ActorModel bad = m;
   bad.meta.guard.horizon = -1;
   EXPECT_NE(error_of([&] { validate_actor(bad, "m"); }).find("meta/guard_horizon"),
@@ -198,6 +202,18 @@ TEST_F(ActorModelTest, GuardAndChairRoundTripAndAreValidated) {
   bad = m;
   bad.meta.guard.memory = 30;
   EXPECT_NE(error_of([&] { validate_actor(bad, "m"); }).find("meta/guard_memory"),
+            std::string::npos);
+  bad = m;
+  bad.meta.guard.backup_after = -0.1;
+  EXPECT_NE(error_of([&] { validate_actor(bad, "m"); }).find("meta/guard_backup_after"),
+            std::string::npos);
+  bad = m;
+  bad.meta.guard.backup_distance = 3;
+  EXPECT_NE(error_of([&] { validate_actor(bad, "m"); }).find("meta/guard_backup_distance"),
+            std::string::npos);
+  bad = m;
+  bad.meta.guard.backup_speed = 2 * m.meta.v_max;  // faster than the chair goes
+  EXPECT_NE(error_of([&] { validate_actor(bad, "m"); }).find("meta/guard_backup_speed"),
             std::string::npos);
   bad = m;
   bad.meta.chair.motor_steps = 0;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 using namespace cdds::deploy;
@@ -302,6 +303,126 @@ TEST(FootprintGuard, OdometryFollowsAnArc) {
   EXPECT_NEAR(std::hypot(g.odom_x() - std::sin(g.odom_theta()),
                          g.odom_y() - (1 - std::cos(g.odom_theta()))),
               0.0, 1e-6);
+}
+
+// The deployment's guard (0.1 s, 3 cm) with a back-up after `after` s.
+FootprintGuard backing_guard(double after, double distance = 0.3, double speed = 0.3) {
+  GuardSpec spec;
+  spec.horizon = 0.1;
+  spec.margin = 0.03;
+  spec.backup_after = after;
+  spec.backup_distance = distance;
+  spec.backup_speed = speed;
+  return FootprintGuard(spec, ChairModel{}, GuardContext{});
+}
+
+// Closed loop: the chair (TrueChair, from rest at the origin facing +x) in `world`, the guard
+// given (v_cmd, omega_cmd) and the user's (v_cmd, omega_user) every period; returns the
+// commands it sent.
+std::vector<std::pair<double, double>> loop(FootprintGuard& g, const std::vector<Segment>& world,
+                                            TrueChair& chair, double v_cmd, double omega_cmd,
+                                            double omega_user, int steps) {
+  std::vector<std::pair<double, double>> sent;
+  for (int k = 0; k < steps; ++k) {
+    g.observe(scan_of(world, chair.x, chair.y, chair.theta).data(), chair.v(), chair.omega());
+    double v = v_cmd, w = omega_cmd;
+    g.apply(&v, &w, v_cmd, omega_user);
+    sent.emplace_back(v, w);
+    chair.step(v, w);
+  }
+  return sent;
+}
+
+// The commands sent, from the first back-up step on: how many back-up steps in a row and the
+// turn rates they had.
+struct BackUp {
+  int before = -1;  // commands sent before it (-1: none came)
+  int steps = 0;
+  std::vector<double> omegas;
+};
+BackUp first_back_up(const std::vector<std::pair<double, double>>& sent) {
+  BackUp b;
+  for (size_t k = 0; k < sent.size(); ++k) {
+    if (sent[k].first < 0) {
+      if (b.before < 0) b.before = static_cast<int>(k);
+      ++b.steps;
+      b.omegas.push_back(sent[k].second);
+    } else if (b.before >= 0) {
+      break;
+    }
+  }
+  return b;
+}
+
+TEST(FootprintGuard, BacksUpOutOfATrapTurningAsTheUserSteers) {
+  // Driving at a wall 2 m ahead: the guard stops the chair short of it, where no forward
+  // command nor turn on the spot keeps the clearance.
+  const std::vector<Segment> world = wall_ahead(2.0);
+  FootprintGuard g = backing_guard(0.3);
+  TrueChair chair;
+  const auto sent = loop(g, world, chair, 0.5, 0.0, 0.4, 60);
+  const BackUp b = first_back_up(sent);
+  ASSERT_GE(b.before, 3);
+  for (int k = b.before - 3; k < b.before; ++k) EXPECT_EQ(sent[k].first, 0.0);  // 0.3 s held
+  // Then 0.3 m at 0.3 m/s: 10 periods backing up, turning at the user's 0.4 rad/s, and the
+  // command again, guarded as before: the wall is far enough now to drive on.
+  EXPECT_EQ(b.steps, 10);
+  for (double w : b.omegas) EXPECT_EQ(w, 0.4);
+  ASSERT_LT(b.before + b.steps, 60);
+  EXPECT_GT(sent[static_cast<size_t>(b.before + b.steps)].first, 0.0);
+}
+
+TEST(FootprintGuard, BacksUpNoFartherThanItHasCome) {
+  // From 0.5 m, less than the chair's length: it has not seen what is beside and behind it, and
+  // holds. From 1.35 m, it stops a few centimetres short of the wall and backs up the ~0.22 m
+  // beyond its length that it has seen: 7 periods at 0.3 m/s, not the 10 of 0.3 m.
+  for (const auto& [gap, steps] : {std::pair<double, int>{0.5, 0}, {1.35, 7}}) {
+    FootprintGuard g = backing_guard(0.3);
+    TrueChair chair;
+    const BackUp b = first_back_up(loop(g, wall_ahead(gap), chair, 0.5, 0.0, 0.0, 60));
+    EXPECT_EQ(b.steps, steps) << gap;
+  }
+  // A back-up under way ends as soon as the user stops asking to go forward.
+  FootprintGuard probe = backing_guard(0.3);
+  TrueChair other;
+  const BackUp b = first_back_up(loop(probe, wall_ahead(2.0), other, 0.5, 0.0, 0.0, 60));
+  ASSERT_GE(b.before, 0);
+  FootprintGuard let_go = backing_guard(0.3);
+  TrueChair third;
+  loop(let_go, wall_ahead(2.0), third, 0.5, 0.0, 0.0, b.before + 1);
+  EXPECT_TRUE(let_go.backing_up());
+  for (const auto& c : loop(let_go, wall_ahead(2.0), third, 0.0, 0.0, 0.0, 5))
+    EXPECT_GE(c.first, 0.0);
+  EXPECT_FALSE(let_go.backing_up());
+}
+
+TEST(FootprintGuard, HoldsTheChairWithoutABackUp) {
+  FootprintGuard off = backing_guard(0.0);  // backup_after 0: never
+  TrueChair chair;
+  for (const auto& c : loop(off, wall_ahead(2.0), chair, 0.5, 0.0, 0.4, 60))
+    EXPECT_GE(c.first, 0.0);
+}
+
+TEST(FootprintGuard, BacksUpStraightWhenTheUsersTurnWouldSwingTheRearIntoAWall) {
+  // A wall along the chair's left, 2 cm off its side, seen ahead while it drove 2 m along it,
+  // and one across the way: backing up while turning right swings the rear-left corner into
+  // the side wall, so the guard turns less or backs up straight, and never within 1 cm of it.
+  const std::vector<Segment> world = {{-1.0, 0.37, 5.0, 0.37}, {2.55, -3, 2.55, 3}};
+  FootprintGuard g = backing_guard(0.3);
+  TrueChair chair;
+  std::vector<std::pair<double, double>> sent;
+  double side = 1.0;
+  for (int k = 0; k < 60; ++k) {
+    sent.push_back(loop(g, world, chair, 0.5, 0.0, -1.0, 1)[0]);
+    const double c = std::cos(chair.theta), s = std::sin(chair.theta);
+    for (const double sx : {-0.55, 0.55})  // the left corners' distance to y = 0.37
+      side = std::min(side, 0.37 - (chair.y + s * sx + c * 0.35));
+  }
+  const BackUp b = first_back_up(sent);
+  ASSERT_GT(b.steps, 0);
+  EXPECT_LT(*std::max_element(b.omegas.begin(), b.omegas.end()), 0.0 + 1e-12);
+  EXPECT_GT(*std::min_element(b.omegas.begin(), b.omegas.end()), -1.0);  // never the user's
+  EXPECT_GT(side, 0.01);
 }
 
 }  // namespace

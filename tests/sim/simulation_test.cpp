@@ -83,9 +83,28 @@ TEST(Kinematics, CommandsAreNotFollowedInstantly) {
   sim.step(1.0, 0.0);
   EXPECT_GT(sim.v(), 0.05);
   EXPECT_LT(sim.v(), 0.9);
-  sim.step(-1.0, 5.0);  // clipped to [0, v_max] x [-omega_max, omega_max]
+  sim.step(-1.0, 5.0);  // clipped to [-v_reverse, v_max] x [-omega_max, omega_max]
   EXPECT_NEAR(sim.wheel_commands().right - sim.wheel_commands().left,
               2 * sim.chair().d * sim.chair().omega_max / sim.chair().wheel_radius, 1e-12);
+}
+
+TEST(Kinematics, ReversesAtMostAtVReverse) {
+  // The default chair backs up at most at 0.3 m/s; one with v_reverse 0 does not move.
+  Simulation sim(world(kOpen), std::make_shared<const ChairSpec>(), quiet_lidar());
+  sim.reset(1);
+  const double x0 = sim.pose().x, y0 = sim.pose().y, th = sim.pose().theta;
+  for (int k = 0; k < 30; ++k) sim.step(-1.0, 0.0);
+  EXPECT_NEAR(sim.v(), -0.3, 1e-3);
+  const double along = (sim.pose().x - x0) * std::cos(th) + (sim.pose().y - y0) * std::sin(th);
+  EXPECT_LT(along, -0.6);  // about 3 s at up to 0.3 m/s, backwards
+  EXPECT_GT(along, -0.9);
+  auto forward_only = std::make_shared<ChairSpec>();
+  forward_only->v_reverse = 0;
+  Simulation fixed(world(kOpen), forward_only, quiet_lidar());
+  fixed.reset(1);
+  for (int k = 0; k < 10; ++k) fixed.step(-1.0, 0.0);
+  EXPECT_EQ(fixed.v(), 0.0);
+  EXPECT_EQ(fixed.pose().x, x0);
 }
 
 TEST(Kinematics, StraightLineAndCircle) {

@@ -73,6 +73,13 @@ TEST(RunConfig, DeploySectionDefaultsToTheEnvAndIsValidated) {
   EXPECT_DOUBLE_EQ(c.deploy.guard->memory, 2.0);
   EXPECT_EQ(error_of(kBase + "deploy: {guard: {memory: -1}}\n"),
             "cfg.yaml:3: deploy.guard.memory: must be in [0, 20], got -1");
+  EXPECT_DOUBLE_EQ(c.deploy.guard->backup_after, 0.0);  // no back-up unless asked
+  c = parse(kBase + "deploy: {guard: {backup_after: 0.3, backup_speed: 0.25}}\n");
+  EXPECT_DOUBLE_EQ(c.deploy.guard->backup_after, 0.3);
+  EXPECT_DOUBLE_EQ(c.deploy.guard->backup_distance, 0.3);  // the default
+  EXPECT_DOUBLE_EQ(c.deploy.guard->backup_speed, 0.25);
+  EXPECT_EQ(error_of(kBase + "deploy: {guard: {backup_distance: 5}}\n"),
+            "cfg.yaml:3: deploy.guard.backup_distance: must be in [0, 2], got 5");
 }
 
 TEST(RunConfig, OverridesAreValidatedTheSameWay) {

@@ -442,10 +442,26 @@ TEST(TrainCli, ExportCarriesTheArbitration) {
   r = run_cdds("export --run " + out.string() + " --out " + b.string() + " --guard 0.1:0.03:1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_DOUBLE_EQ(deploy::load_actor(b.string()).meta.guard.memory, 1.0);
+  EXPECT_DOUBLE_EQ(deploy::load_actor(b.string()).meta.guard.backup_after, 0.0);  // none
+  // The guard's back-up, with the guard or on its own.
+  r = run_cdds("export --run " + out.string() + " --out " + b.string() +
+               " --guard 0.1:0.03 --backup 0.3:0.3:0.25");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  exported = deploy::load_actor(b.string());
+  EXPECT_DOUBLE_EQ(exported.meta.guard.horizon, 0.1);
+  EXPECT_DOUBLE_EQ(exported.meta.guard.backup_after, 0.3);
+  EXPECT_DOUBLE_EQ(exported.meta.guard.backup_distance, 0.3);
+  EXPECT_DOUBLE_EQ(exported.meta.guard.backup_speed, 0.25);
+  r = run_cdds("export --actor " + b.string() + " --out " + b.string() + " --backup off");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  exported = deploy::load_actor(b.string());
+  EXPECT_DOUBLE_EQ(exported.meta.guard.horizon, 0.1);  // the guard stays
+  EXPECT_DOUBLE_EQ(exported.meta.guard.backup_after, 0.0);
   for (const char* bad : {"--arbitration 1:0.5", "--arbitration 1", "--output-filter 1",
                           "--output-filter 0.5:-1", "--output-filter 0.5:x", "--guard 0:0.05",
                           "--guard 0.3", "--guard 0.3:2", "--guard 0.3:0.05:99",
-                          "--guard 0.3:0.05:x"}) {
+                          "--guard 0.3:0.05:x", "--backup 0.3", "--backup 0:0.3:0.2",
+                          "--backup 0.3:3:0.2", "--backup 0.3:0.3:0", "--backup 0.3:0.3:x"}) {
     r = run_cdds("export --run " + out.string() + " --out " + c.string() + " " + bad);
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.output;
     EXPECT_NE(r.output.find(std::string(bad).substr(0, std::string(bad).find(' '))),

@@ -36,11 +36,12 @@ struct ControlOutput {
 
 // The speed limits every controller clips its output to. Paper Section 4: 1 m/s and 1 rad/s.
 struct SpeedLimits {
-  double v_max = 1.0;      // forward speed limit (m/s); outputs lie in [0, v_max]; 1.0
+  double v_max = 1.0;      // forward speed limit (m/s); outputs lie in [-v_reverse, v_max]; 1.0
   double omega_max = 1.0;  // rotational speed limit (rad/s); outputs lie in [-omega_max, omega_max]; 1.0
+  double v_reverse = 0.0;  // reverse speed limit (m/s); 0 = forward only (default)
 };
 
-// `out` with v_ref clipped to [0, v_max] and omega_ref to [-omega_max, omega_max]; NaN becomes 0.
+// `out` with v_ref clipped to [-v_reverse, v_max] and omega_ref to [-omega_max, omega_max]; NaN becomes 0.
 ControlOutput clip_to_limits(const ControlOutput& out, const SpeedLimits& limits);
 
 class Controller {

@@ -37,6 +37,17 @@
 //     of 11 values in [-omega_max, omega_max]), in order of their distance
 //     ((v' - v) / v_max)^2 + ((omega' - omega) / omega_max)^2, that keeps that clearance, and
 //     stops (0, 0) when none does.
+//  6. Back-up (off unless backup_after > 0): when the chair has stood at rest for
+//     backup_after seconds, sent no forward command, while the user asks to go forward (a
+//     front corner against a jamb, off the door's axis: no forward command nor turn on the
+//     spot frees it, and the chair has no reverse of its own), it backs up at backup_speed for
+//     backup_distance, turning as the user steers. The LiDAR does not look back: it backs up
+//     no farther than it has come beyond its own length (the net distance odometry has driven
+//     forward since clear(), never below 0, less the footprint's length: what the footprint
+//     covers and backs into was ahead of the LiDAR then, if it drove straight). Each step is
+//     predicted and checked against the remembered points like any command (steered, else
+//     straight), and the back-up ends early when neither keeps the clearance or when the
+//     user stops asking to go forward.
 // Everything is allocated at construction; observe and apply allocate nothing.
 #pragma once
 
@@ -59,6 +70,13 @@ struct GuardSpec {
   // m, how far from O remembered scan points are kept, in [0, 20]; 0 = the current scan only;
   // default 2
   double memory = 2.0;
+  // s at rest against the user's forward command before backing up, in [0, 10]; 0 = never
+  // (default)
+  double backup_after = 0.0;
+  double backup_distance = 0.3;  // m, how far a back-up goes, in [0, 2]; default 0.3
+  // m/s, the back-up's speed, in (0, v_max] (the chair reverses at most chair.v_reverse);
+  // default 0.15
+  double backup_speed = 0.15;
 };
 
 // What the guard needs to know of the chair (exported from the config's chair and lidar): its
@@ -103,7 +121,11 @@ class FootprintGuard {
   // Replaces (*v, *omega) (m/s, rad/s) by the guarded command; returns true if it changed it.
   // The result is the command the next observe() takes the chair to have followed: call
   // observe, then apply, once per control period, and send the chair what apply returns.
-  bool apply(double* v, double* omega);
+  // The user's command (v_user, omega_user; m/s, rad/s) starts and steers a back-up (step 6);
+  // it is not used otherwise (the default, no user, never backs up).
+  bool apply(double* v, double* omega, double v_user = 0.0, double omega_user = 0.0);
+  // Whether the last apply() sent the chair backing up.
+  bool backing_up() const { return backed_up_; }
 
   // The least distance (m) of a remembered point to the footprint while the chair follows (v,
   // omega) for the horizon and then brakes; +inf without points. With a `floor` > 0 it skips the
@@ -138,6 +160,11 @@ class FootprintGuard {
 
   // apply()'s choice, without remembering it.
   bool choose(double* v, double* omega) const;
+  // The clearance (m) a command must keep now (step 5).
+  double needed_clearance() const;
+  // Step 6: the back-up command (*v, *omega) for this step if one is under way and a steered
+  // or straight one keeps the clearance; false (and the back-up over) otherwise.
+  bool back_up(double omega_user, double* v, double* omega);
   // The range (m) at which a return clipped to range_min is kept along a beam of this bearing
   // (rad, from the LiDAR): the first point kTooClose outside the footprint, at most range_min.
   double too_close(double bearing) const;
@@ -163,6 +190,10 @@ class FootprintGuard {
   double v_ = 0, omega_ = 0;            // the last measured speeds
   bool has_command_ = false;
   double command_v_ = 0, command_omega_ = 0;  // the last command apply() let through
+  int blocked_ = 0;      // consecutive apply() calls that held the chair at rest (step 6)
+  int backup_left_ = 0;  // control periods of the back-up under way still to go
+  bool backed_up_ = false;  // the last apply() sent a back-up command
+  double driven_ = 0;       // m, net distance driven forward since clear(), at least 0
 };
 
 }  // namespace cdds::deploy

@@ -15,6 +15,10 @@ struct ChairSpec {
   double wheel_radius = 0.27;  // m, drive wheel radius R (Table 1); default 0.27
   double d = 0.325;            // m, wheel <-> O distance: (0.7 - 0.05 wheel width) / 2; 0.325
   double v_max = 1.0;          // m/s, forward command range [0, v_max] (Sec. 4); default 1
+  // m/s, the chair's reverse limit: the simulator takes speed commands in [-v_reverse, v_max].
+  // The policy's actions stay in [0, v_max] (Sec. 4); only a footprint guard's back-up
+  // (deploy.guard.backup_*) reverses. Default 0.3
+  double v_reverse = 0.3;
   double omega_max = 1.0;      // rad/s, turn command range [-omega_max, omega_max]; default 1
   // Motor model, per wheel, applied at every physics sub-step to the wheel speed w toward its
   // reference r: first-order lag w += (r - w) (1 - exp(-dt / tau)), the change limited to
