@@ -137,9 +137,9 @@ void register_export(CLI::App& app) {
                   "actor (docs/formats.md, \"Footprint guard\"), instead of the config's "
                   "deploy.guard (with no back-up unless --backup)");
   cmd->add_option("--backup", opt->backup,
-                  "AFTER:DISTANCE:SPEED (s, m, m/s) or off: the guard backs up DISTANCE at SPEED, "
-                  "steered by the user, once it has held the chair AFTER seconds against a "
-                  "forward command (docs/formats.md, \"Footprint guard\")");
+                  "AFTER:DISTANCE:SPEED (s, m, m/s) or off: the guard backs the chair up DISTANCE at "
+                  "SPEED, steered by the user, once it has stood AFTER seconds while the user "
+                  "pushes forward (docs/formats.md, \"Footprint guard\")");
   cmd->callback([opt, run, actor, cmd] {
     if (run->count() == 0 && actor->count() == 0)
       throw InputError("export: give --run DIR or --actor FILE");

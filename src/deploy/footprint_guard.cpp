@@ -328,7 +328,7 @@ bool FootprintGuard::apply(double* v, double* omega, double v_user, double omega
   backed_up_ = backup_left_ > 0 && back_up(omega_user, v, omega);
   const bool changed = backed_up_ || choose(v, omega);
   // Step 6: count the periods the chair stays at rest while the user asks to go forward.
-  const bool held = forward && std::abs(v_) < kAtRest && *v < kAtRest;
+  const bool held = forward && !backed_up_ && std::abs(v_) < kAtRest && *v < kAtRest;
   blocked_ = held && spec_.backup_after > 0 ? blocked_ + 1 : 0;
   const double period = ctx_.control_period;
   if (blocked_ > 0 && blocked_ * period >= spec_.backup_after - 1e-9) {
