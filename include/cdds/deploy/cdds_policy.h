@@ -33,7 +33,9 @@ cdds_policy* cdds_policy_load(const char* path, char* err, size_t err_len);
  * file. Writes the speed references (m/s, rad/s) and returns 0; returns -1 (and writes nothing)
  * if an argument is NULL or n matches neither count. A file with a guard (meta/guard_horizon >
  * 0) takes raw scans only (it remembers the scan's points): bins return -1. v_chair and
- * omega_chair are the measured speeds; the guard's odometry integrates them. */
+ * omega_chair are the measured speeds; the guard's odometry integrates them. With a back-up
+ * (meta/guard_backup_after > 0) *v_ref may be negative, down to -meta/guard_backup_speed: the
+ * guard backs the chair out of a trap while the user pushes forward, steered by omega_user. */
 int cdds_policy_act(cdds_policy* policy, const float* bins_or_scan, int n, float v_user,
                     float omega_user, float v_chair, float omega_chair, float* v_ref,
                     float* omega_ref);
