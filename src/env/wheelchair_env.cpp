@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <sstream>
 #include <tuple>
 
 #include "cdds/core/error.hpp"
@@ -22,7 +23,7 @@ std::string resolve(const std::string& path, const std::string& base_dir) {
 
 }  // namespace
 
-deploy::GuardSpec parse_guard(io::MapReader& r) {
+deploy::GuardSpec parse_guard(io::MapReader& r, const sim::ChairSpec& chair) {
   deploy::GuardSpec g;
   g.horizon = r.get_in<double>("horizon", deploy::kGuardHorizon, 0.0, 10.0);
   g.margin = r.get_in<double>("margin", g.margin, 0.0, 1.0);
@@ -30,6 +31,13 @@ deploy::GuardSpec parse_guard(io::MapReader& r) {
   g.backup_after = r.get_in<double>("backup_after", g.backup_after, 0.0, 10.0);
   g.backup_distance = r.get_in<double>("backup_distance", g.backup_distance, 0.0, 2.0);
   g.backup_speed = r.get_in<double>("backup_speed", g.backup_speed, 1e-3, 10.0);
+  const double reverse = std::min(chair.v_max, chair.v_reverse);
+  if (g.backup_after > 0 && g.backup_speed > reverse) {
+    std::ostringstream msg;
+    msg << "must be at most the chair's reverse limit, min(chair.v_max, chair.v_reverse) = "
+        << reverse << " m/s, got " << g.backup_speed;
+    r.fail("backup_speed", msg.str());
+  }
   r.finish();
   return g;
 }
@@ -102,13 +110,13 @@ WheelchairEnvConfig parse_wheelchair_env(io::MapReader& env, const std::string& 
     io::MapReader r = env.map("arbitration");
     std::tie(c.arbitration_full_range, c.arbitration_free_range) = parse_arbitration(r);
   }
-  if (env.has("guard")) {
-    io::MapReader r = env.map("guard");
-    c.guard = parse_guard(r);
-  }
   {
     io::MapReader r = env.map("chair");
     c.chair = std::make_shared<const sim::ChairSpec>(sim::parse_chair(r));
+  }
+  if (env.has("guard")) {
+    io::MapReader r = env.map("guard");
+    c.guard = parse_guard(r, *c.chair);
   }
   {
     io::MapReader r = env.map("lidar");

@@ -62,7 +62,7 @@ RunConfig parse_run_config(const io::YamlDoc& doc, const std::string& base_dir) 
     }
     if (d.has("guard")) {
       io::MapReader g = d.map("guard");
-      c.deploy.guard = env::parse_guard(g);
+      c.deploy.guard = env::parse_guard(g, c.wheelchair ? *c.wheelchair->chair : sim::ChairSpec{});
     }
     d.finish();
   }

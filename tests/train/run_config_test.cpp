@@ -80,6 +80,9 @@ TEST(RunConfig, DeploySectionDefaultsToTheEnvAndIsValidated) {
   EXPECT_DOUBLE_EQ(c.deploy.guard->backup_speed, 0.25);
   EXPECT_EQ(error_of(kBase + "deploy: {guard: {backup_distance: 5}}\n"),
             "cfg.yaml:3: deploy.guard.backup_distance: must be in [0, 2], got 5");
+  EXPECT_EQ(error_of(kBase + "deploy: {guard: {backup_after: 0.3, backup_speed: 0.5}}\n"),
+            "cfg.yaml:3: deploy.guard.backup_speed: must be at most the chair's reverse limit, "
+            "min(chair.v_max, chair.v_reverse) = 0.3 m/s, got 0.5");
 }
 
 TEST(RunConfig, OverridesAreValidatedTheSameWay) {

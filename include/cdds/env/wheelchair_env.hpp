@@ -66,8 +66,10 @@ struct WheelchairEnvConfig {
 
 // The chair as the footprint guard models it (footprint, LiDAR mount, motor model).
 deploy::ChairModel guard_chair_model(const sim::ChairSpec& chair, const sim::LidarSpec& lidar);
-// Reads a `guard: {horizon, margin, memory}` map.
-deploy::GuardSpec parse_guard(io::MapReader& r);
+// Reads a `guard: {horizon, margin, memory, backup_after, backup_distance, backup_speed}` map.
+// `chair` is the chair the guard's back-up drives: its speed must be within the chair's v_max
+// and v_reverse.
+deploy::GuardSpec parse_guard(io::MapReader& r, const sim::ChairSpec& chair);
 
 // Reads the `env:` section of a training config:
 //   {world, world_overrides | worlds, max_steps, output_filter, output_filter_fade_range,
