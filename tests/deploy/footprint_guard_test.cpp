@@ -396,6 +396,44 @@ TEST(FootprintGuard, BacksUpNoFartherThanItHasCome) {
   EXPECT_FALSE(let_go.backing_up());
 }
 
+TEST(FootprintGuard, BacksUpOnlyAsFarAsAWallRememberedBehindAllows) {
+  // The chair drives 1.5 m at a wall A (x = 2.2), turns on the spot to face away from it, and
+  // finds a wall B 5 mm ahead: A is now 12.5 cm behind its rear edge, out of the LiDAR's view,
+  // known from the way in. The back-up stops short of A instead of going the full 0.3 m.
+  const std::vector<Segment> a = {{2.2, -3, 2.2, 3}};
+  FootprintGuard g = backing_guard(0.3);
+  drive(g, a, 0.5, 31);  // to x = 1.5 by odometry, measured 0.5 m/s
+  // Before a first command the odometry integrates the mean of two measured speeds: the true
+  // pose here follows the same rule, so that the scans are taken where the guard thinks.
+  double x = 1.5, theta = 0, v_prev = 0.5, w_prev = 0;
+  const double omega = kPi / 3.0;  // half a turn: half a step, 29 steps, half a step of 0.1 s
+  std::vector<std::pair<double, double>> measured = {{0, 0}};
+  for (int k = 0; k < 30; ++k) measured.emplace_back(0, -omega);
+  measured.emplace_back(0, 0);
+  for (const auto& [v, w] : measured) {
+    x += (v_prev + v) / 2 * 0.1 * std::cos(theta);
+    theta += (w_prev + w) / 2 * 0.1;
+    v_prev = v;
+    w_prev = w;
+    g.observe(scan_of(a, x, 0, theta).data(), v, w);
+  }
+  ASSERT_NEAR(std::remainder(theta - kPi, 2 * kPi), 0.0, 1e-9);
+  ASSERT_NEAR(g.odom_x(), x, 1e-9);
+  const std::vector<Segment> world = {a[0], {x - 0.555, -3, x - 0.555, 3}};  // B appears
+  TrueChair chair;
+  chair.x = x;
+  chair.theta = theta;
+  int backing = 0;
+  double rear_gap = 1.0;
+  for (int k = 0; k < 30; ++k) {
+    if (loop(g, world, chair, 0.5, 0.0, 0.0, 1)[0].first < 0) ++backing;
+    rear_gap = std::min(rear_gap, 2.2 - (chair.x - 0.55 * std::cos(chair.theta)));
+  }
+  EXPECT_GT(backing, 0);
+  EXPECT_LT(backing, 10);
+  EXPECT_GT(rear_gap, 0.009);  // never within the 1 cm floor of A
+}
+
 TEST(FootprintGuard, HoldsTheChairWithoutABackUp) {
   FootprintGuard off = backing_guard(0.0);  // backup_after 0: never
   TrueChair chair;
