@@ -346,7 +346,10 @@ bool FootprintGuard::apply(double* v, double* omega, double v_user, double omega
 }
 
 bool FootprintGuard::back_up(double omega_user, double* v, double* omega) {
-  if (!enabled() || work_x_.empty()) return false;
+  if (!enabled() || work_x_.empty()) {  // nothing within reach: no trap to back out of
+    backup_left_ = 0;
+    return false;
+  }
   const double need = needed_clearance();
   const double steer = std::min(std::max(omega_user, -ctx_.omega_max), ctx_.omega_max);
   for (double w : {steer, 0.0}) {
