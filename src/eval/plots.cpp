@@ -23,7 +23,11 @@ void draw_world(Svg& svg, const PlotFrame& f, const sim::WorldSpec& w) {
              (w.goal.hi.y - w.goal.lo.y) * f.scale_x(),
              R"(fill="#c7e9c0" stroke="#41ab5d" stroke-width="1")");
   }
-  for (const sim::Rect& r : w.obstacles) {
+  std::vector<sim::Rect> obstacles = w.obstacles;
+  for (const auto& d : w.doors)  // a door of random width drawn at its narrowest
+    if (d.random_width())
+      for (const sim::Rect& r : sim::door_pieces(d, d.width)) obstacles.push_back(r);
+  for (const sim::Rect& r : obstacles) {
     SvgPoints pts;
     for (const sim::Vec2& c : r.corners()) pts.push_back({f.px(c.x), f.py(c.y)});
     svg.polygon(pts, R"(fill="#555555" stroke="none")");

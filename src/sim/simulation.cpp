@@ -82,6 +82,11 @@ Simulation::Simulation(std::shared_ptr<const WorldSpec> world,
     : world_spec_(std::move(world)), chair_spec_(std::move(chair)), lidar_spec_(std::move(lidar)) {
   for (const auto& r : world_spec_->obstacles) static_polys_.emplace_back(r);
   polys_ = static_polys_;
+  for (const auto& d : world_spec_->doors) {  // before the first reset: each door at its narrowest
+    door_widths_.push_back(d.width);
+    if (d.random_width())
+      for (const Rect& r : door_pieces(d, d.width)) polys_.emplace_back(r);
+  }
   scan_.assign(lidar_spec_->beams, static_cast<float>(lidar_spec_->range_max));
   listener_ = std::make_unique<ContactListener>(&collided_);
   scanner_ = std::make_unique<detail::LidarScanner>(*lidar_spec_);
@@ -127,6 +132,20 @@ Pose Simulation::draw_start() {
     if (footprint_clearance(p) > kStartMargin) return p;
   }
   throw InputError(world_spec_->start_origin + ": no collision-free start pose found in the region");
+}
+
+void Simulation::place_random_doors() {
+  door_rects_.clear();
+  door_widths_.clear();
+  for (const auto& d : world_spec_->doors) {
+    const double w = d.random_width() ? rng_.uniform(d.width, d.width_max) : d.width;
+    door_widths_.push_back(w);
+    if (!d.random_width()) continue;
+    for (const Rect& r : door_pieces(d, w)) {
+      door_rects_.push_back(r);
+      polys_.emplace_back(r);
+    }
+  }
 }
 
 void Simulation::place_random_boxes(const Pose& start) {
@@ -182,9 +201,10 @@ void Simulation::build_world(const Pose& start) {
     fd.filter.maskBits = kChairCategory;
     return ground->CreateFixture(&fd);
   };
-  // polys_ holds the static obstacles then the random boxes, in this same order.
+  // polys_ holds the static obstacles, the door pieces, then the random boxes, in this order.
   size_t k = 0;
   for (const auto& r : world_spec_->obstacles) polys_[k++].fixture = add_rect(r);
+  for (const auto& r : door_rects_) polys_[k++].fixture = add_rect(r);
   for (const auto& r : boxes_) polys_[k++].fixture = add_rect(r);
 
   b2BodyDef cdef;
@@ -212,6 +232,7 @@ void Simulation::do_reset(uint64_t seed, const Pose* given) {
   rng_.seed_with(seed);
   polys_ = static_polys_;
   boxes_.clear();
+  place_random_doors();
   Pose start = given ? *given : world_spec_->start.fixed ? world_spec_->start.pose : draw_start();
   place_random_boxes(start);
   build_world(start);
@@ -269,6 +290,7 @@ std::vector<std::vector<std::array<double, 2>>> Simulation::obstacle_polygons() 
     out.push_back(std::move(poly));
   };
   for (const auto& r : world_spec_->obstacles) add(r);
+  for (const auto& r : door_rects_) add(r);
   for (const auto& r : boxes_) add(r);
   return out;
 }

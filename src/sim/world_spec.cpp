@@ -144,14 +144,19 @@ void parse_doors(MapReader& r, WorldSpec& w) {
     const double len = dist(d.from, d.to);
     if (len < 1e-9) e.fail("to", "a door's wall needs two distinct end points");
     d.at = read_point(e, "at", false, {(d.from.x + d.to.x) / 2, (d.from.y + d.to.y) / 2});
-    d.width = positive(e, "width", 0.81);
+    if (e.raw("width").IsSequence()) {
+      read_range(e, "width", d.width, d.width_max);
+      if (!(d.width > 0)) e.fail("width", "must be a positive length, got " + num(d.width));
+    } else {
+      d.width = d.width_max = positive(e, "width", 0.81);
+    }
     d.thickness = positive(e, "thickness", 0.1);
     const double ux = (d.to.x - d.from.x) / len, uy = (d.to.y - d.from.y) / len;
     const double s = (d.at.x - d.from.x) * ux + (d.at.y - d.from.y) * uy;
     const double off = -(d.at.x - d.from.x) * uy + (d.at.y - d.from.y) * ux;
     if (std::abs(off) > 1e-6) e.fail("at", "the door centre is " + num(off) + " m off its wall");
-    if (s - d.width / 2 < -1e-9 || s + d.width / 2 > len + 1e-9)
-      e.fail("width", "a door " + num(d.width) + " m wide centred " + num(s) +
+    if (s - d.width_max / 2 < -1e-9 || s + d.width_max / 2 > len + 1e-9)
+      e.fail("width", "a door " + num(d.width_max) + " m wide centred " + num(s) +
                           " m along its wall does not fit the wall (" + num(len) + " m long)");
     w.doors.push_back(d);
     e.finish();
@@ -244,17 +249,9 @@ void derive_obstacles(WorldSpec& w) {
   for (const auto& ws : w.walls)
     w.obstacles.push_back(segment_rect(ws.from, ws.to, ws.thickness, ws.thickness / 2,
                                        ws.thickness / 2));
-  for (const auto& d : w.doors) {
-    const double len = dist(d.from, d.to);
-    const double ux = (d.to.x - d.from.x) / len, uy = (d.to.y - d.from.y) / len;
-    const double s = (d.at.x - d.from.x) * ux + (d.at.y - d.from.y) * uy;
-    const Vec2 g0{d.from.x + (s - d.width / 2) * ux, d.from.y + (s - d.width / 2) * uy};
-    const Vec2 g1{d.from.x + (s + d.width / 2) * ux, d.from.y + (s + d.width / 2) * uy};
-    if (dist(d.from, g0) > 1e-9)
-      w.obstacles.push_back(segment_rect(d.from, g0, d.thickness, d.thickness / 2, 0));
-    if (dist(g1, d.to) > 1e-9)
-      w.obstacles.push_back(segment_rect(g1, d.to, d.thickness, 0, d.thickness / 2));
-  }
+  for (const auto& d : w.doors)
+    if (!d.random_width())
+      for (const Rect& rc : door_pieces(d, d.width)) w.obstacles.push_back(rc);
   for (const auto& rc : w.rect_walls) w.obstacles.push_back(rc);
   for (const auto& rc : w.boxes) w.obstacles.push_back(rc);
 }
@@ -343,9 +340,25 @@ bool GoalSpec::contains(Vec2 p) const {
   return false;
 }
 
+std::vector<Rect> door_pieces(const DoorSpec& d, double width) {
+  const double len = dist(d.from, d.to);
+  const double ux = (d.to.x - d.from.x) / len, uy = (d.to.y - d.from.y) / len;
+  const double s = (d.at.x - d.from.x) * ux + (d.at.y - d.from.y) * uy;
+  const Vec2 g0{d.from.x + (s - width / 2) * ux, d.from.y + (s - width / 2) * uy};
+  const Vec2 g1{d.from.x + (s + width / 2) * ux, d.from.y + (s + width / 2) * uy};
+  std::vector<Rect> out;
+  if (dist(d.from, g0) > 1e-9) out.push_back(segment_rect(d.from, g0, d.thickness, d.thickness / 2, 0));
+  if (dist(g1, d.to) > 1e-9) out.push_back(segment_rect(g1, d.to, d.thickness, 0, d.thickness / 2));
+  return out;
+}
+
 bool WorldSpec::point_in_obstacle(Vec2 p) const {
   for (const auto& o : obstacles)
     if (o.contains(p)) return true;
+  for (const auto& d : doors)
+    if (d.random_width())
+      for (const Rect& rc : door_pieces(d, d.width))
+        if (rc.contains(p)) return true;
   return false;
 }
 

@@ -187,6 +187,53 @@ TEST(RandomBoxes, RePlacedEachResetWithClearance) {
   for (size_t i = 0; i < first.size(); ++i) EXPECT_EQ(sim.random_boxes()[i].center.x, first[i].center.x);
 }
 
+TEST(RandomDoors, EachResetDrawsTheWidthAndTheWallFollows) {
+  // The chair (0.7 m wide) stands in the gap of a door across its path, centred: its clearance
+  // is half of what the gap leaves beside it.
+  const char* text = R"(name: door
+arena: {width: 10, height: 6}
+doors:
+  - {from: [5, 0], to: [5, 6], at: [5, 3], width: [0.8, 1.2]}
+start: {pose: [5, 3, 0]}
+)";
+  const auto w = world(text);
+  Simulation sim(w, std::make_shared<const ChairSpec>(), quiet_lidar());
+  // Before any reset the door is at its narrowest.
+  ASSERT_EQ(sim.door_widths().size(), 1u);
+  EXPECT_DOUBLE_EQ(sim.door_widths()[0], 0.8);
+  EXPECT_NEAR(sim.footprint_clearance({5, 3, 0}), (0.8 - 0.7) / 2, 1e-6);
+  double lo = 9, hi = 0;
+  for (uint64_t seed = 1; seed <= 100; ++seed) {
+    sim.reset(seed);
+    const double width = sim.door_widths()[0];
+    ASSERT_GE(width, 0.8);
+    ASSERT_LE(width, 1.2);
+    ASSERT_NEAR(sim.nearest_obstacle_distance(), (width - 0.7) / 2, 1e-5) << "seed " << seed;
+    EXPECT_EQ(sim.obstacle_polygons().size(), w->obstacles.size() + 2);
+    lo = std::min(lo, width);
+    hi = std::max(hi, width);
+  }
+  EXPECT_LT(lo, 0.82);
+  EXPECT_GT(hi, 1.18);
+  // The same seed draws the same width.
+  sim.reset(7);
+  const double first = sim.door_widths()[0];
+  sim.reset(8);
+  sim.reset(7);
+  EXPECT_EQ(sim.door_widths()[0], first);
+  // The LiDAR sees the drawn wall: facing it, 5 cm beside the gap's edge the beam straight ahead
+  // hits the wall (face at x = 4.95, the sensor at 3.5 + 0.55); 5 cm inside it, it passes.
+  const int ahead = static_cast<int>(sim.scan().size()) / 2;
+  for (uint64_t seed : {3, 4}) {
+    sim.reset(seed);
+    const double edge = 3.0 + sim.door_widths()[0] / 2;
+    sim.reset(seed, Pose{3.5, edge + 0.05, 0.0});
+    EXPECT_NEAR(sim.scan()[ahead], 0.9, 0.01) << "seed " << seed;
+    sim.reset(seed, Pose{3.5, edge - 0.05, 0.0});
+    EXPECT_GT(sim.scan()[ahead], 5.0) << "seed " << seed;
+  }
+}
+
 TEST(Determinism, SameSeedSameCommandsSameTrajectory) {
   auto w = world(kBoxes);
   LidarSpec l;

@@ -131,6 +131,33 @@ TEST(WorldSpec, OverrideChangesTheDoorWidth) {
   EXPECT_TRUE(w.point_in_obstacle({5, 3 - 0.61}));
 }
 
+TEST(WorldSpec, ADoorOfRandomWidthIsARangeLeftToTheSimulator) {
+  const auto fixed = parse_world(kGood, "good.yaml");
+  const auto w = parse_world(kGood, "good.yaml", {"doors.0.width=[0.8, 1.2]"});
+  ASSERT_EQ(w.doors.size(), 1u);
+  EXPECT_TRUE(w.doors[0].random_width());
+  EXPECT_FALSE(fixed.doors[0].random_width());
+  EXPECT_DOUBLE_EQ(w.doors[0].width, 0.8);
+  EXPECT_DOUBLE_EQ(w.doors[0].width_max, 1.2);
+  // Its two wall pieces are not static obstacles; point checks take it at its narrowest.
+  EXPECT_EQ(w.obstacles.size() + 2, fixed.obstacles.size());
+  EXPECT_EQ(door_pieces(w.doors[0], 1.0).size(), 2u);
+  EXPECT_FALSE(w.point_in_obstacle({5, 3 - 0.39}));
+  EXPECT_TRUE(w.point_in_obstacle({5, 3 - 0.41}));
+  // A range of one width is a fixed door.
+  EXPECT_FALSE(parse_world(kGood, "good.yaml", {"doors.0.width=[0.9, 0.9]"}).doors[0].random_width());
+  // The widest must fit the wall; min <= max; both positive.
+  EXPECT_EQ(error_of(kGood, {"doors.0.width=[0.8, 7]"}),
+            "--set doors.0.width: a door 7 m wide centred 3 m along its wall does not fit the "
+            "wall (6 m long)");
+  EXPECT_EQ(error_of(kGood, {"doors.0.width=[1.2, 0.8]"}),
+            "--set doors.0.width: min 1.2 is greater than max 0.8");
+  EXPECT_EQ(error_of(kGood, {"doors.0.width=[0, 0.8]"}),
+            "--set doors.0.width: must be a positive length, got 0");
+  EXPECT_EQ(error_of(kGood, {"doors.0.width=[0.8]"}),
+            "--set doors.0.width: expected a range [min, max]");
+}
+
 TEST(WorldSpec, UnknownKeyNamesFileLineAndKey) {
   EXPECT_EQ(error_of("name: x\narena: {width: 4, height: 4}\nwals: []\n"),
             "bad.yaml:3: wals: unknown key (did you mean \"walls\"?)");

@@ -76,6 +76,9 @@ class Simulation {
   double time() const { return time_; }  // s since reset
   // This episode's random boxes (the static obstacles are world().obstacles).
   const std::vector<Rect>& random_boxes() const { return boxes_; }
+  // This episode's width of every door (m, in world().doors order): drawn at reset for a door of
+  // random width, the written width otherwise.
+  const std::vector<double>& door_widths() const { return door_widths_; }
   // World geometry of this episode (walls, door pieces, boxes, random boxes) as polygons
   // (corners in m, CCW), for drawing.
   std::vector<std::vector<std::array<double, 2>>> obstacle_polygons() const;
@@ -94,6 +97,7 @@ class Simulation {
   class ContactListener;
 
   void build_world(const Pose& start);
+  void place_random_doors();
   void place_random_boxes(const Pose& start);
   Pose draw_start();
   void do_reset(uint64_t seed, const Pose* start);
@@ -104,7 +108,9 @@ class Simulation {
   std::shared_ptr<const LidarSpec> lidar_spec_;
 
   std::vector<detail::ObstaclePoly> static_polys_;  // static obstacles (fixed for the world)
-  std::vector<detail::ObstaclePoly> polys_;  // static + random boxes of this episode, fixtures
+  std::vector<detail::ObstaclePoly> polys_;  // static, door pieces, random boxes; fixtures
+  std::vector<Rect> door_rects_;             // pieces of this episode's doors of random width
+  std::vector<double> door_widths_;          // m, every door's width this episode
   std::vector<Rect> boxes_;                  // random boxes of this episode
 
   std::unique_ptr<b2World> b2world_;

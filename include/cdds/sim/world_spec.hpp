@@ -19,15 +19,23 @@ struct WallSpec {
 };
 
 // A wall from..to with a gap of `width` centred at `at` (the door). The gap edges are not capped:
-// the free opening along the wall is exactly `width`.
+// the free opening along the wall is exactly `width`. A door written `width: [min, max]` has
+// width = min and width_max = max, and the simulator draws its width uniformly in [min, max] at
+// every reset (domain randomisation for training).
 struct DoorSpec {
   std::string name;        // for reports; default "door<i>"
   Vec2 from;               // m, wall start
   Vec2 to;                 // m, wall end
   Vec2 at;                 // m, centre of the gap (on the wall); default the wall's midpoint
-  double width = 0.81;     // m, free width of the gap; default 0.81 (a standard door)
+  double width = 0.81;     // m, free width of the gap (the narrowest, if drawn); default 0.81
+  double width_max = 0.81; // m, the widest drawn; == width for a fixed door (the default)
   double thickness = 0.1;  // m, wall thickness; default 0.1
+
+  bool random_width() const { return width_max > width; }
 };
+
+// The wall pieces (0, 1 or 2 rectangles) of door `d` with a gap of `width` m.
+std::vector<Rect> door_pieces(const DoorSpec& d, double width);
 
 // Boxes re-placed at random at every reset. A box is rejected (and redrawn, up to max_attempts
 // times, then dropped) if it overlaps a static obstacle or another box, comes closer than
@@ -85,13 +93,15 @@ struct WorldSpec {
   GoalSpec goal;                  // goal region (may be none)
 
   // Derived: every static obstacle as a rectangle (boundary walls, walls, door wall pieces,
-  // rectangle walls, boxes), in that order.
+  // rectangle walls, boxes), in that order. The pieces of doors of random width are not here:
+  // the simulator places them at every reset.
   std::vector<Rect> obstacles;
   // Where the start was declared ("file:line: start"), for errors found when the chair's
   // footprint is known (Simulation).
   std::string start_origin;
 
-  // True if p lies inside or on any static obstacle.
+  // True if p lies inside or on any static obstacle, or inside a door of random width at its
+  // narrowest.
   bool point_in_obstacle(Vec2 p) const;
 };
 
