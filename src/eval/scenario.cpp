@@ -49,6 +49,11 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     throw InputError(path + ": route: the evaluation needs a route of at least two waypoints");
   if (world.goal.kind == sim::GoalSpec::Kind::kNone)
     throw InputError(path + ": goal: the evaluation needs a goal region");
+  for (size_t i = 0; i < world.doors.size(); ++i)
+    if (world.doors[i].random_width())
+      throw InputError(path + ": doors." + std::to_string(i) +
+                       ".width: the evaluation needs a fixed door width (it reports results "
+                       "per width), not a range");
 
   io::YamlDoc doc = io::YamlDoc::from_string(text, path);
   for (const std::string& o : eval_overrides) doc.apply_override(o);

@@ -141,6 +141,11 @@ TEST(Scenario, ErrorsNameFileLineAndKey) {
     load_scenario(kData + "wall_ahead.yaml", {"eval.door_sweep=true"});
   });
   EXPECT_NE(door.find("eval.door_sweep: the world has no door"), std::string::npos) << door;
+  const std::string range = error_of([] {
+    load_scenario(kSuite + "door_open.yaml", {"doors.0.width=[0.8, 0.9]"});
+  });
+  EXPECT_EQ(range, kSuite + "door_open.yaml: doors.0.width: the evaluation needs a fixed door "
+                            "width (it reports results per width), not a range");
 }
 
 TEST(Scenario, Widths) {
