@@ -23,15 +23,12 @@ void draw_world(Svg& svg, const PlotFrame& f, const sim::WorldSpec& w) {
              (w.goal.hi.y - w.goal.lo.y) * f.scale_x(),
              R"(fill="#c7e9c0" stroke="#41ab5d" stroke-width="1")");
   }
-  std::vector<sim::Rect> obstacles = w.obstacles;
-  for (const auto& d : w.doors)  // a door of random width drawn at its narrowest
-    if (d.random_width())
-      for (const sim::Rect& r : sim::door_pieces(d, d.width)) obstacles.push_back(r);
-  for (const sim::Rect& r : obstacles) {
-    SvgPoints pts;
-    for (const sim::Vec2& c : r.corners()) pts.push_back({f.px(c.x), f.py(c.y)});
-    svg.polygon(pts, R"(fill="#555555" stroke="none")");
-  }
+  for (const auto* rects : {&w.obstacles, &w.narrowest_door_pieces})  // random doors at narrowest
+    for (const sim::Rect& r : *rects) {
+      SvgPoints pts;
+      for (const sim::Vec2& c : r.corners()) pts.push_back({f.px(c.x), f.py(c.y)});
+      svg.polygon(pts, R"(fill="#555555" stroke="none")");
+    }
   SvgPoints route;
   for (const sim::Vec2& p : w.route) route.push_back({f.px(p.x), f.py(p.y)});
   svg.polyline(route, R"(fill="none" stroke="#999999" stroke-width="1.5" stroke-dasharray="6,4")");

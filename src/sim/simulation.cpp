@@ -82,11 +82,9 @@ Simulation::Simulation(std::shared_ptr<const WorldSpec> world,
     : world_spec_(std::move(world)), chair_spec_(std::move(chair)), lidar_spec_(std::move(lidar)) {
   for (const auto& r : world_spec_->obstacles) static_polys_.emplace_back(r);
   polys_ = static_polys_;
-  for (const auto& d : world_spec_->doors) {  // before the first reset: each door at its narrowest
-    door_widths_.push_back(d.width);
-    if (d.random_width())
-      for (const Rect& r : door_pieces(d, d.width)) polys_.emplace_back(r);
-  }
+  // Before the first reset every door is at its narrowest.
+  for (const auto& d : world_spec_->doors) door_widths_.push_back(d.width);
+  for (const auto& r : world_spec_->narrowest_door_pieces) polys_.emplace_back(r);
   scan_.assign(lidar_spec_->beams, static_cast<float>(lidar_spec_->range_max));
   listener_ = std::make_unique<ContactListener>(&collided_);
   scanner_ = std::make_unique<detail::LidarScanner>(*lidar_spec_);

@@ -250,8 +250,8 @@ void derive_obstacles(WorldSpec& w) {
     w.obstacles.push_back(segment_rect(ws.from, ws.to, ws.thickness, ws.thickness / 2,
                                        ws.thickness / 2));
   for (const auto& d : w.doors)
-    if (!d.random_width())
-      for (const Rect& rc : door_pieces(d, d.width)) w.obstacles.push_back(rc);
+    for (const Rect& rc : door_pieces(d, d.width))
+      (d.random_width() ? w.narrowest_door_pieces : w.obstacles).push_back(rc);
   for (const auto& rc : w.rect_walls) w.obstacles.push_back(rc);
   for (const auto& rc : w.boxes) w.obstacles.push_back(rc);
 }
@@ -298,6 +298,7 @@ void mirror_x(WorldSpec& w) {
   flip(w.goal.center);
   flip_region(w.goal.lo, w.goal.hi);
   w.obstacles.clear();
+  w.narrowest_door_pieces.clear();
   derive_obstacles(w);
 }
 
@@ -355,10 +356,8 @@ std::vector<Rect> door_pieces(const DoorSpec& d, double width) {
 bool WorldSpec::point_in_obstacle(Vec2 p) const {
   for (const auto& o : obstacles)
     if (o.contains(p)) return true;
-  for (const auto& d : doors)
-    if (d.random_width())
-      for (const Rect& rc : door_pieces(d, d.width))
-        if (rc.contains(p)) return true;
+  for (const auto& o : narrowest_door_pieces)
+    if (o.contains(p)) return true;
   return false;
 }
 

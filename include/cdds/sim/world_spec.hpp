@@ -96,6 +96,9 @@ struct WorldSpec {
   // rectangle walls, boxes), in that order. The pieces of doors of random width are not here:
   // the simulator places them at every reset.
   std::vector<Rect> obstacles;
+  // Derived: the pieces of the doors of random width at their narrowest, for what must hold at
+  // every width (load-time checks, drawing, the simulator before its first reset).
+  std::vector<Rect> narrowest_door_pieces;
   // Where the start was declared ("file:line: start"), for errors found when the chair's
   // footprint is known (Simulation).
   std::string start_origin;
