@@ -10,14 +10,41 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(CDDS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(CDDS_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
+# The instruction set the build targets. Trained weights depend on it: Eigen picks its matrix
+# kernels by vector width, and sums taken in another order round differently. So every CPU of one
+# level trains the same weights bit for bit, and the default is a level, not the build machine:
+#   default    x86-64-v3 (AVX2, FMA) on an x86-64 CPU that has it, else no flag
+#   x86-64-v3  (or any -march value) that level, unchecked
+#   native     the build machine's own (faster with AVX-512, but runs then train other weights
+#              on other CPUs)
+#   none       no -march flag
+set(CDDS_ARCH "default" CACHE STRING "Instruction set: default, native, none or a -march value")
 option(CDDS_BUILD_TESTS "Build the test suite" ON)
 
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 add_compile_options(-Wall -Wextra)
-if(CDDS_NATIVE)
-  add_compile_options(-march=native)
+if(CDDS_ARCH STREQUAL "default")
+  set(CDDS_ARCH_FLAG "")
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+    include(CheckCSourceRuns)
+    check_c_source_runs("int main(void) { __builtin_cpu_init();
+      return __builtin_cpu_supports(\"x86-64-v3\") ? 0 : 1; }" CDDS_CPU_HAS_X86_64_V3)
+    if(CDDS_CPU_HAS_X86_64_V3)
+      set(CDDS_ARCH_FLAG "-march=x86-64-v3")
+    else()
+      message(STATUS "cdds: this CPU lacks x86-64-v3 (AVX2, FMA); building for baseline x86-64, "
+                     "whose trained weights differ from an x86-64-v3 build's")
+    endif()
+  endif()
+elseif(CDDS_ARCH STREQUAL "none")
+  set(CDDS_ARCH_FLAG "")
+else()
+  set(CDDS_ARCH_FLAG "-march=${CDDS_ARCH}")
 endif()
+if(CDDS_ARCH_FLAG)
+  add_compile_options(${CDDS_ARCH_FLAG})
+endif()
+message(STATUS "cdds: instruction set ${CDDS_ARCH} (${CDDS_ARCH_FLAG})")
 if(CDDS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

@@ -48,5 +48,6 @@ file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(cdds ${cli_srcs})
 target_link_libraries(cdds PRIVATE cdds_train CLI11::CLI11 OpenMP::OpenMP_CXX)
 target_compile_definitions(cdds PRIVATE CDDS_GIT_REVISION="${CDDS_GIT_REVISION}"
+                                        CDDS_INSTRUCTION_SET="${CDDS_ARCH_FLAG}"
                                         CDDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(cdds PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -23,6 +23,7 @@ void register_train(CLI::App& app) {
   cmd->callback([opt, cmd] {
     opt->has_seed = cmd->count("--seed") > 0;
     opt->git_revision = CDDS_GIT_REVISION;
+    opt->instruction_set = CDDS_INSTRUCTION_SET;
     g_exit_code = train::run_training(*opt);
   });
 }

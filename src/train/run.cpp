@@ -263,7 +263,9 @@ int run_training(const TrainOptions& opt) {
         .integer("episodes", trainer.episodes())
         .integer("env_steps", trainer.env_steps())
         .number("wall_time_s", rs.wall_time)
-        .string("config_hash", cfg.hash);
+        .string("config_hash", cfg.hash)
+        .string("git_revision", opt.git_revision)
+        .string("instruction_set", opt.instruction_set);
     if (final_eval) {
       io::JsonObject fe;
       fe.number("return_mean", final_eval->return_mean)

@@ -68,8 +68,18 @@ TEST(TrainCli, SmokeRunWritesEveryFile) {
             "mean_q,sigma,updates_per_s,wall_time");
   const std::string summary = test::slurp(out / "summary.json");
   for (const char* key : {"\"status\": \"ok\"", "\"objective\":", "\"final_eval\":",
-                          "\"collision_rate\":", "\"dev_v\":"})
+                          "\"collision_rate\":", "\"dev_v\":", "\"git_revision\":"})
     EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
+  // The build's instruction set, which trained weights depend on, is the one --version names.
+  const std::string tag = "\"instruction_set\": \"";
+  const size_t at = summary.find(tag);
+  ASSERT_NE(at, std::string::npos) << summary;
+  const std::string set = summary.substr(at + tag.size(), summary.find('"', at + tag.size()) -
+                                                              (at + tag.size()));
+  const auto version = run_cdds("--version");
+  EXPECT_NE(version.output.find(set.empty() ? "no -march flag" : "built with " + set),
+            std::string::npos)
+      << version.output << " / " << set;
   // Without a terminal, progress goes as plain lines.
   EXPECT_NE(r.output.find("100% episode 8 "), std::string::npos) << r.output;
   // An existing run directory is not overwritten.

@@ -9,7 +9,8 @@
 //   <out>/snapshots/actor_<env steps>.h5   the actor every checkpoint.snapshot_every env steps
 //                         (wheelchair runs; none by default)
 //   <out>/actor.h5        the final actor (wheelchair runs), the same format as `cdds export`
-//   <out>/summary.json    objective (mean return of the last 10 episodes) and final evaluation
+//   <out>/summary.json    objective (mean return of the last 10 episodes) and final evaluation,
+//                         the build's git revision and instruction set
 #pragma once
 
 #include <cstdint>
@@ -30,6 +31,8 @@ struct TrainOptions {
   int64_t stop_after_episodes = 0;     // act as if interrupted once this many episodes are done
                                        // (tests of resume; 0 = off)
   std::string git_revision;            // recorded in exports
+  std::string instruction_set;         // the build's -march flag (trained weights depend on it),
+                                       // recorded in summary.json; "" = none
 };
 
 // Exit codes of a run.
