@@ -1,5 +1,6 @@
-# The sweep tools are shell scripts (tools/sweep*.sh); so are their tests. Each test script gets
-# the cdds executable as CDDS_BINARY and runs in its own temporary directory.
+# The sweep tools are shell scripts (tools/sweep*.sh), as are select_actor, guard_stress and
+# bench_train; so are their tests. Each test script gets the cdds executable as CDDS_BINARY and
+# runs in its own temporary directory.
 function(sweep_test name label timeout)
   add_test(NAME ${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${name}.sh)
   set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout}
@@ -17,3 +18,4 @@ sweep_test(sweep_slurm_test cli 300)
 sweep_test(sweep_eval_test cli 300)
 sweep_test(select_actor_test cli 300)
 sweep_test(guard_stress_test cli 300)
+sweep_test(bench_train_test cli 300)
