@@ -9,9 +9,10 @@
 #   beta/theta, epsilon 0.15, K_c 10 spread over the last 10 steps), a safety distance d_s of
 #   3 cm (at 10 cm, passing a 0.81 m door, 5.5 cm a side, is penalised), and a jerk
 #   penalty (k_jerk 0.02, Eq. 9 per step);
-# - gamma 0.97; small networks, one update per environment step at lr 3e-4, 1M steps (about
-#   12 min on one thread with a second run sharing the machine; 600k passed the corridor doors
-#   less often), exploration noise 0.3 -> 0.02 over the first 300k steps;
+# - gamma 0.97; small networks, one update per environment step at lr 3e-4, 1M steps (16 min
+#   alone on two threads of a 2-core AVX2 machine, 12 min on one thread of an AVX-512 one with a
+#   second run beside it; 600k passed the corridor doors less often), exploration noise
+#   0.3 -> 0.02 over the first 300k steps;
 # - deployed (not trained) with a low-pass filter on the commands that fades out near obstacles
 #   and a proximity arbitration that hands the joystick through with nothing within 1.5 m and
 #   gives the actor a share rising linearly to 1 at contact (trained with either, the policies
@@ -50,7 +51,8 @@ train:
   total_steps: 1000000
   total_episodes: 0
   buffer_capacity: 1000000
-  threads: 1
+  threads: 2                     # 1 and 2 train the same weights; 2 is 1.4x faster alone
+                                 # (docs/td3.md); give --threads 1 to two runs at once
 evaluation: {every: 25, episodes: 10, final_episodes: 20}
 checkpoint: {every: 50, snapshot_every: 50000}   # snapshots/ for tools/select_actor.sh
 deploy:
