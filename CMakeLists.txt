@@ -11,12 +11,13 @@ endif()
 
 option(CDDS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 # The instruction set the build targets. Trained weights depend on it: Eigen picks its matrix
-# kernels by vector width, and sums taken in another order round differently. So every CPU of one
-# level trains the same weights bit for bit, and the default is a level, not the build machine:
+# kernels by vector width, and sums taken in another order round differently. Every CPU of one
+# level runs the same instructions, and so should train the same weights bit for bit; the
+# default is therefore a level, not the build machine:
 #   default    x86-64-v3 (AVX2, FMA) on an x86-64 CPU that has it, else no flag
 #   x86-64-v3  (or any -march value) that level, unchecked
-#   native     the build machine's own (faster with AVX-512, but runs then train other weights
-#              on other CPUs)
+#   native     the build machine's own (may be faster, with AVX-512, but its runs then train
+#              other weights on other CPUs)
 #   none       no -march flag
 set(CDDS_ARCH "default" CACHE STRING "Instruction set: default, native, none or a -march value")
 option(CDDS_BUILD_TESTS "Build the test suite" ON)
