@@ -12,8 +12,9 @@ int g_exit_code = 0;
 int main(int argc, char** argv) {
   CLI::App app{"cdds: a TD3 assisted-driving system for electric wheelchairs"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("cdds ") + CDDS_GIT_REVISION + ", built with " +
-                                       (CDDS_INSTRUCTION_SET[0] ? CDDS_INSTRUCTION_SET : "no -march flag"));
+  const char* march = CDDS_INSTRUCTION_SET[0] ? CDDS_INSTRUCTION_SET : "no -march flag";
+  app.set_version_flag("--version",
+                       std::string("cdds ") + CDDS_GIT_REVISION + ", built with " + march);
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks: environment, TD3, inference speed");
   bench->require_subcommand(1);
   cdds::cli::register_scan(app);
