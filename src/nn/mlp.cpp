@@ -65,11 +65,10 @@ const typename MlpT<S>::Matrix& MlpT<S>::forward(const Matrix& x, const Matrix* 
     h.noalias() = weight(i) * in;
     if (side != nullptr && spec_.side_dim > 0 && i == spec_.side_layer)
       h.noalias() += side_weight() * (*side);
-    h.colwise() += bias(i);
-    switch (spec_.activations[i]) {
-      case Activation::kIdentity: break;
-      case Activation::kRelu: h = h.cwiseMax(S(0)); break;
-      case Activation::kTanh: h = h.array().tanh(); break;
+    switch (spec_.activations[i]) {  // the bias and the activation in one pass over h
+      case Activation::kIdentity: h.colwise() += bias(i); break;
+      case Activation::kRelu: h = (h.colwise() + bias(i)).cwiseMax(S(0)); break;
+      case Activation::kTanh: h = (h.colwise() + bias(i)).array().tanh(); break;
     }
   }
   return cache.h.back();

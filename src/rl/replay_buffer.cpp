@@ -37,15 +37,20 @@ void ReplayBuffer::add_reward(int64_t index, float delta) {
   reward_[index] += delta;
 }
 
-void ReplayBuffer::sample(int batch_size, Batch& out) {
+void ReplayBuffer::sample(int batch_size, Batch& out, int threads) {
   assert(size_ > 0);
   out.obs.resize(obs_dim_, batch_size);
   out.act.resize(act_dim_, batch_size);
   out.reward.resize(batch_size);
   out.next_obs.resize(obs_dim_, batch_size);
   out.not_done.resize(batch_size);
+  picks_.resize(static_cast<size_t>(batch_size));
+  for (int64_t& i : picks_) i = static_cast<int64_t>(rng_.below(static_cast<uint64_t>(size_)));
+  // Random columns of a buffer of up to 1M transitions: each copy waits on memory, and two
+  // threads wait side by side.
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
   for (int j = 0; j < batch_size; ++j) {
-    const int64_t i = static_cast<int64_t>(rng_.below(static_cast<uint64_t>(size_)));
+    const int64_t i = picks_[static_cast<size_t>(j)];
     out.obs.col(j) = obs_.col(i);
     out.act.col(j) = act_.col(i);
     out.reward[j] = reward_[i];

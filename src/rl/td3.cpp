@@ -49,24 +49,28 @@ void Td3::compute_target(const Batch& b, Eigen::Matrix<float, 1, Eigen::Dynamic>
   const float noise_clip = static_cast<float>(config_.noise_clip);
   const float gamma = static_cast<float>(config_.gamma);
   // 1. Target action: the target actor at s', plus clipped Gaussian noise, clipped to [-1, 1].
-  //    The batch is cut into two column blocks (two threads if `twin`), always the same way.
+  //    The batch is cut into two column blocks (two threads if `twin`), always the same way;
+  //    the first block's thread also draws the noise, in column order.
   const Eigen::Index n = b.next_obs.cols();
   const Eigen::Index cut[3] = {0, n / 2, n};
   next_act_.resize(act_dim_, n);
+  target_noise_.resize(act_dim_, n);
 #pragma omp parallel for num_threads(2) if (twin) schedule(static)
   for (int p = 0; p < 2; ++p) {
+    if (p == 0)
+      for (Eigen::Index j = 0; j < n; ++j)
+        for (Eigen::Index i = 0; i < act_dim_; ++i)
+          target_noise_(i, j) = std::clamp(
+              noise_sigma * static_cast<float>(noise_rng_.normal()), -noise_clip, noise_clip);
     const Eigen::Index cols = cut[p + 1] - cut[p];
     if (cols == 0) continue;
     part_[p].obs = b.next_obs.middleCols(cut[p], cols);
     next_act_.middleCols(cut[p], cols) =
         actor_target_.forward(part_[p].obs, nullptr, part_[p].work.actor);
   }
-  for (Eigen::Index j = 0; j < next_act_.cols(); ++j)
-    for (Eigen::Index i = 0; i < next_act_.rows(); ++i) {
-      const float noise = std::clamp(noise_sigma * static_cast<float>(noise_rng_.normal()),
-                                     -noise_clip, noise_clip);
-      next_act_(i, j) = std::clamp(next_act_(i, j) + noise, -1.f, 1.f);
-    }
+  next_act_ = (next_act_ + target_noise_).unaryExpr([](float a) {
+    return std::clamp(a, -1.f, 1.f);
+  });
 
   // 2. Clipped double-Q target: y = r + gamma * not_done * min(Q1'(s', a'), Q2'(s', a')).
   //    The twin target critics run on two threads if `twin`.
@@ -108,7 +112,8 @@ UpdateStats Td3::update(const Batch& b) {
   }
   stats.critic_loss = double(loss1) + double(loss2);
   stats.mean_q = mean_q;
-  nn::clip_grad_norm(q1_.grads(), q2_.grads(), config_.max_grad_norm);
+  if (config_.max_grad_norm > 0)
+    nn::clip_grad_norm(q1_.grads(), q2_.grads(), config_.max_grad_norm);
 #pragma omp parallel sections num_threads(2) if (twin)
   {
 #pragma omp section
@@ -133,13 +138,24 @@ UpdateStats Td3::update(const Batch& b) {
       part_loss[p] =
           actor_term_backward<float>(actor_, q1_, part_[p].obs, n, part_[p].work, &part_[p].grads);
     }
-    actor_.grads() = part_[0].grads + part_[1].grads;
     stats.actor_loss = double(part_loss[0]) + double(part_loss[1]);
-    nn::clip_grad_norm(actor_.grads(), no_grads_, config_.max_grad_norm);
-    actor_opt_.step(actor_.params(), actor_.grads());
-    soft_update(q1_, q1_target_);
-    soft_update(q2_, q2_target_);
-    soft_update(actor_, actor_target_);
+    //    The critics' soft updates do not depend on the actor step: they run beside it.
+#pragma omp parallel sections num_threads(2) if (twin)
+    {
+#pragma omp section
+      {
+        actor_.grads() = part_[0].grads + part_[1].grads;
+        if (config_.max_grad_norm > 0)
+          nn::clip_grad_norm(actor_.grads(), no_grads_, config_.max_grad_norm);
+        actor_opt_.step(actor_.params(), actor_.grads());
+        soft_update(actor_, actor_target_);
+      }
+#pragma omp section
+      {
+        soft_update(q1_, q1_target_);
+        soft_update(q2_, q2_target_);
+      }
+    }
     stats.actor_updated = true;
   }
   Eigen::setNbThreads(eigen_threads);

@@ -57,6 +57,29 @@ TEST(ReplayBuffer, AddingAndSamplingAllocateNothing) {
   EXPECT_EQ(test_alloc::g_count.load(), before);
 }
 
+TEST(ReplayBuffer, TwoThreadsSampleTheSameBatchAsOne) {
+  // The trainer samples with two threads; the indices are drawn in order either way.
+  auto fill = [](ReplayBuffer& buf) {
+    for (int t = 0; t < 300; ++t)
+      buf.add(filled(5, float(t)), filled(2, -float(t)), 0.5f * t, filled(5, t + 0.25f),
+              t % 11 == 0, false);
+  };
+  ReplayBuffer one(5, 2, 256, 3), two(5, 2, 256, 3);
+  fill(one);
+  fill(two);
+  Batch a, b;
+  for (int k = 0; k < 20; ++k) {
+    one.sample(129, a, 1);
+    two.sample(129, b, 2);
+    ASSERT_EQ(a.obs, b.obs);
+    ASSERT_EQ(a.act, b.act);
+    ASSERT_EQ(a.reward, b.reward);
+    ASSERT_EQ(a.next_obs, b.next_obs);
+    ASSERT_EQ(a.not_done, b.not_done);
+  }
+  EXPECT_NE(a.obs.col(0), a.obs.col(1));  // a batch of distinct draws, not one column copied
+}
+
 TEST(ReplayBuffer, SamplingIsUniformAndCopiesWholeTransitions) {
   const int cap = 20;
   ReplayBuffer buf(3, 1, cap, 7);

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <vector>
 
 #include "cdds/core/rng.hpp"
 #include "cdds/core/state_visitor.hpp"
@@ -39,7 +40,9 @@ class ReplayBuffer {
   void add_reward(int64_t index, float delta);
 
   // Fills `out` with `batch_size` transitions drawn uniformly with replacement; size() > 0.
-  void sample(int batch_size, Batch& out);
+  // The indices are drawn in order; the copies are shared among `threads` threads (the same
+  // batch for any number).
+  void sample(int batch_size, Batch& out, int threads = 1);
 
   int64_t size() const { return size_; }
   int64_t capacity() const { return capacity_; }
@@ -62,6 +65,7 @@ class ReplayBuffer {
   Eigen::MatrixXf obs_, act_, next_obs_;
   Eigen::RowVectorXf reward_, not_done_;
   Rng rng_;
+  std::vector<int64_t> picks_;  // sample()'s indices
 };
 
 }  // namespace cdds::rl

@@ -4,10 +4,11 @@
 // allocates itself for packing blocks larger than its 128 kB stack limit).
 //
 // Threads: with Eigen::nbThreads() >= 2, the twin critics (target forward passes, loss terms,
-// Adam steps) run side by side on two threads; every product inside update() is single-threaded
+// Adam steps) run side by side on two threads, the actor's passes on the batch's two halves and
+// its step beside the critics' soft updates; every product inside update() is single-threaded
 // (update() sets Eigen to one thread and restores the setting on return), because Eigen's GEMM
 // threading synchronises by busy-waiting, which collapses when the cores are shared.
-// Bit-identical results are guaranteed for a fixed thread count (tested with one).
+// One thread and two give the same bits (tested).
 #pragma once
 
 #include <Eigen/Core>
@@ -83,7 +84,7 @@ class Td3 {
   int64_t iterations_ = 0;
   // Workspaces of update().
   nn::MlpCache target_actor_cache_, target_q1_cache_, target_q2_cache_;
-  Eigen::MatrixXf next_act_;
+  Eigen::MatrixXf next_act_, target_noise_;
   Eigen::Matrix<float, 1, Eigen::Dynamic> y_;
   LossWork<float> work_;
   struct Part {  // one column block of the batch in the actor passes
