@@ -9,7 +9,7 @@
 #   beta/theta, epsilon 0.15, K_c 10 spread over the last 10 steps), a safety distance d_s of
 #   3 cm (at 10 cm, passing a 0.81 m door, 5.5 cm a side, is penalised), and a jerk
 #   penalty (k_jerk 0.02, Eq. 9 per step);
-# - gamma 0.97; small networks, one update per environment step at lr 3e-4, 1M steps (16 min
+# - gamma 0.97; small networks, one update per environment step at lr 3e-4, 1M steps (13 min
 #   alone on two threads of a 2-core AVX2 machine, 12 min on one thread of an AVX-512 one with a
 #   second run beside it; 600k passed the corridor doors less often), exploration noise
 #   0.3 -> 0.02 over the first 300k steps;
