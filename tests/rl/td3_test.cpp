@@ -253,10 +253,12 @@ TEST(Td3, IterationMacsCountsEveryProduct) {
 
 TEST(Td3, TwoThreadsGiveTheSameWeightsAsOne) {
   // Every product in update() is single-threaded and each network stays on one thread, so the
-  // twin-critic parallelism does not change a single bit.
-  auto run = [](int threads) {
+  // twin-critic parallelism does not change a single bit; with gradient clipping on too (it
+  // runs inside the actor step's parallel section).
+  auto run = [](int threads, double max_grad_norm) {
     Eigen::setNbThreads(threads);
     Td3Config cfg;
+    cfg.max_grad_norm = max_grad_norm;
     Td3 td3(cfg, tiny_nets(4, 2, 1), 4, 2, 17);
     Rng rng(5);
     const Batch b = random_batch(rng, 4, 2, 64);
@@ -266,7 +268,12 @@ TEST(Td3, TwoThreadsGiveTheSameWeightsAsOne) {
     all << td3.actor().params(), td3.critic2().params();
     return all;
   };
-  const Eigen::VectorXf one = run(1), two = run(2);
+  for (const double clip : {0.0, 0.05}) {
+    const Eigen::VectorXf one = run(1, clip), two = run(2, clip);
+    Eigen::setNbThreads(1);
+    EXPECT_EQ(std::memcmp(one.data(), two.data(), sizeof(float) * one.size()), 0) << clip;
+  }
+  // The clipping binds at 0.05: it changes the weights.
+  EXPECT_NE(run(1, 0.0), run(1, 0.05));
   Eigen::setNbThreads(1);
-  EXPECT_EQ(std::memcmp(one.data(), two.data(), sizeof(float) * one.size()), 0);
 }
