@@ -108,6 +108,7 @@ void register_export(CLI::App& app) {
   struct Options {
     std::string run, actor, out, which = "best";
     std::string output_filter, arbitration, guard, backup;
+    int last = 5;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -122,9 +123,13 @@ void register_export(CLI::App& app) {
   actor->excludes(run);
   cmd->add_option("--out", opt->out, "Output file")->required();
   cmd->add_option("--which", opt->which,
-                  "best (best evaluation return), latest (checkpoint) or selected "
-                  "(selected_actor.h5, written by tools/select_actor.sh)")
+                  "best (best evaluation return), latest (checkpoint), selected "
+                  "(selected_actor.h5, written by tools/select_actor.sh) or average (the mean "
+                  "weights of the last --last snapshots)")
       ->capture_default_str();
+  CLI::Option* last = cmd->add_option(
+      "--last", opt->last, "With --which average: how many of the run's last snapshots to average");
+  last->capture_default_str();
   cmd->add_option("--output-filter", opt->output_filter,
                   "ALPHA[:FADE_RANGE]: the output low-pass filter of the exported actor (alpha in "
                   "[0, 1), 0 = off; fading out below FADE_RANGE m), instead of the training's "
@@ -140,12 +145,14 @@ void register_export(CLI::App& app) {
                   "AFTER:DISTANCE:SPEED (s, m, m/s) or off: the guard backs the chair up DISTANCE at "
                   "SPEED, steered by the user, once it has stood AFTER seconds while the user "
                   "pushes forward (docs/formats.md, \"Footprint guard\")");
-  cmd->callback([opt, run, actor, cmd] {
+  cmd->callback([opt, run, actor, last, cmd] {
     if (run->count() == 0 && actor->count() == 0)
       throw InputError("export: give --run DIR or --actor FILE");
     const bool which_given = cmd->get_option("--which")->count() > 0;
     if (actor->count() > 0 && which_given)
       throw InputError("--which: applies to --run only (an --actor file is one actor)");
+    if (last->count() > 0 && opt->which != "average")
+      throw InputError("--last: applies to --which average only");
     train::DeployConfig o;
     if (!opt->output_filter.empty()) {
       const std::pair<double, double> f = parse_output_filter(opt->output_filter);
@@ -160,8 +167,13 @@ void register_export(CLI::App& app) {
       std::printf("wrote %s (the actor of %s)\n", opt->out.c_str(), opt->actor.c_str());
       return;
     }
-    train::export_run(opt->run, opt->out, opt->which, CDDS_GIT_REVISION, o);
-    std::printf("wrote %s (%s actor of %s)\n", opt->out.c_str(), opt->which.c_str(), opt->run.c_str());
+    train::export_run(opt->run, opt->out, opt->which, CDDS_GIT_REVISION, o, opt->last);
+    if (opt->which == "average")
+      std::printf("wrote %s (the mean of the last %d snapshots of %s)\n", opt->out.c_str(),
+                  opt->last, opt->run.c_str());
+    else
+      std::printf("wrote %s (%s actor of %s)\n", opt->out.c_str(), opt->which.c_str(),
+                  opt->run.c_str());
   });
 }
 

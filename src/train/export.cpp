@@ -68,7 +68,9 @@ deploy::ActorModel make_actor_model(const nn::Mlp& actor, const RunConfig& confi
 
 }  // namespace cdds::train
 
+#include <algorithm>
 #include <filesystem>
+#include <vector>
 
 #include "cdds/rl/td3.hpp"
 #include "cdds/train/checkpoint.hpp"
@@ -81,12 +83,65 @@ void export_actor(const std::string& in, const std::string& out, const DeployCon
   deploy::save_actor(out, model);
 }
 
+deploy::ActorModel average_actors(const std::vector<std::string>& paths) {
+  if (paths.empty()) throw InputError("average: no actor to average");
+  deploy::ActorModel first = deploy::load_actor(paths.front());
+  std::vector<Eigen::MatrixXd> W;
+  std::vector<Eigen::VectorXd> b;
+  for (size_t i = 0; i < first.W.size(); ++i) {
+    W.emplace_back(first.W[i].cast<double>());
+    b.emplace_back(first.b[i].cast<double>());
+  }
+  deploy::ActorModel last = first;
+  for (size_t k = 1; k < paths.size(); ++k) {
+    last = deploy::load_actor(paths[k]);
+    if (deploy::layer_sizes(last) != deploy::layer_sizes(first) ||
+        last.activations != first.activations)
+      throw InputError(paths[k] + ": its layers differ from those of " + paths.front() +
+                       " (actors of one run only can be averaged)");
+    for (size_t i = 0; i < W.size(); ++i) {
+      W[i] += last.W[i].cast<double>();
+      b[i] += last.b[i].cast<double>();
+    }
+  }
+  const double n = static_cast<double>(paths.size());
+  for (size_t i = 0; i < W.size(); ++i) {
+    last.W[i] = (W[i] / n).cast<float>();
+    last.b[i] = (b[i] / n).cast<float>();
+  }
+  return last;
+}
+
 void export_run(const std::string& run_dir, const std::string& out, const std::string& which,
-                const std::string& git_revision, const DeployConfig& overrides) {
+                const std::string& git_revision, const DeployConfig& overrides, int average_last) {
   namespace fs = std::filesystem;
   const fs::path dir(run_dir);
   if (!fs::exists(dir / "config.yaml"))
     throw InputError("--run " + run_dir + ": not a run directory (no config.yaml)");
+  if (which == "average") {
+    if (average_last < 1)
+      throw InputError("--last: expected a positive number of snapshots, got " +
+                       std::to_string(average_last));
+    std::vector<std::string> snaps;
+    std::error_code ec;
+    if (fs::is_directory(dir / "snapshots", ec)) {
+      for (const auto& entry : fs::directory_iterator(dir / "snapshots")) {
+        const std::string name = entry.path().filename().string();
+        if (name.rfind("actor_", 0) == 0 && entry.path().extension() == ".h5")
+          snaps.push_back(entry.path().string());
+      }
+    }
+    std::sort(snaps.begin(), snaps.end());  // actor_<9-digit steps>.h5: by step
+    if (static_cast<int>(snaps.size()) < average_last)
+      throw InputError("--run " + run_dir + ": --last " + std::to_string(average_last) +
+                       " snapshots asked, snapshots/ holds " + std::to_string(snaps.size()) +
+                       " (checkpoint.snapshot_every writes them)");
+    snaps.erase(snaps.begin(), snaps.end() - average_last);
+    deploy::ActorModel model = average_actors(snaps);
+    apply(overrides, &model.meta);
+    deploy::save_actor(out, model);
+    return;
+  }
   if (which == "best" || which == "selected") {
     const fs::path file = dir / (which == "best" ? "best_actor.h5" : "selected_actor.h5");
     if (!fs::exists(file))
@@ -98,7 +153,7 @@ void export_run(const std::string& run_dir, const std::string& out, const std::s
     return;
   }
   if (which != "latest")
-    throw InputError("--which: must be best, latest or selected, got \"" + which + "\"");
+    throw InputError("--which: must be best, latest, selected or average, got \"" + which + "\"");
   const RunConfig cfg = load_run_config((dir / "config.yaml").string(), {});
   const fs::path ckpt = dir / "checkpoint.h5";
   if (!fs::exists(ckpt)) throw InputError("--run " + run_dir + ": no checkpoint.h5");

@@ -204,6 +204,63 @@ TEST(TrainCli, SnapshotsAreWrittenPastEachMultipleAndSurviveAResume) {
   fs::remove_all(part);
 }
 
+TEST(TrainCli, ExportAveragesTheLastSnapshotsWeightForWeight) {
+  const fs::path run = test::fresh_dir("export_average");
+  ASSERT_EQ(run_cdds("train --config configs/smoke.yaml --set checkpoint.snapshot_every=40 --out " +
+                     run.string()).exit_code, 0);
+  const std::vector<long long> steps = snapshot_steps(run);
+  ASSERT_GE(steps.size(), 3u);
+  const auto snapshot = [&](size_t i) {
+    char name[40];
+    std::snprintf(name, sizeof name, "actor_%09lld.h5", steps[i]);
+    return deploy::load_actor((run / "snapshots" / name).string());
+  };
+  const size_t n = steps.size();
+  const deploy::ActorModel a = snapshot(n - 2), b = snapshot(n - 1), c = snapshot(n - 3);
+  const fs::path two = run / "two.h5", three = run / "three.h5";
+  auto r = run_cdds("export --run " + run.string() + " --which average --last 2 --out " +
+                    two.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("the mean of the last 2 snapshots"), std::string::npos) << r.output;
+  ASSERT_EQ(run_cdds("export --run " + run.string() + " --which average --last 3 --out " +
+                     three.string()).exit_code, 0);
+  const deploy::ActorModel m2 = deploy::load_actor(two.string());
+  const deploy::ActorModel m3 = deploy::load_actor(three.string());
+  ASSERT_EQ(m2.W.size(), b.W.size());
+  bool differs_from_last = false;
+  for (size_t i = 0; i < m2.W.size(); ++i) {
+    const Eigen::MatrixXd w2 = (a.W[i].cast<double>() + b.W[i].cast<double>()) / 2.0;
+    EXPECT_EQ(m2.W[i], w2.cast<float>()) << "layer " << i;
+    EXPECT_EQ(m2.b[i], ((a.b[i].cast<double>() + b.b[i].cast<double>()) / 2.0).cast<float>());
+    const Eigen::MatrixXd w3 =
+        (c.W[i].cast<double>() + a.W[i].cast<double>() + b.W[i].cast<double>()) / 3.0;
+    EXPECT_EQ(m3.W[i], w3.cast<float>()) << "layer " << i;
+    differs_from_last = differs_from_last || m2.W[i] != b.W[i];
+  }
+  EXPECT_TRUE(differs_from_last);
+  // The last snapshot's metadata; deployment overrides still apply.
+  EXPECT_EQ(m2.meta.config_hash, b.meta.config_hash);
+  EXPECT_EQ(m2.meta.guard.horizon, b.meta.guard.horizon);
+  ASSERT_EQ(run_cdds("export --run " + run.string() + " --which average --last 2 --guard off --out " +
+                     two.string()).exit_code, 0);
+  EXPECT_EQ(deploy::load_actor(two.string()).meta.guard.horizon, 0.0);
+  // More snapshots than the run has, none, or --last without average: exit 2, nothing written.
+  const fs::path bad_out = run / "bad.h5";
+  for (const std::string& bad :
+       {"--which average --last " + std::to_string(n + 1), std::string("--which average --last 0"),
+        std::string("--which latest --last 2"), std::string("--which average --last x")}) {
+    r = run_cdds("export --run " + run.string() + " " + bad + " --out " + bad_out.string());
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.output;
+    EXPECT_NE(r.output.find("--last"), std::string::npos) << bad << ": " << r.output;
+    EXPECT_FALSE(fs::exists(bad_out)) << bad;
+  }
+  fs::remove_all(run / "snapshots");
+  r = run_cdds("export --run " + run.string() + " --which average --out " + bad_out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("snapshots/ holds 0"), std::string::npos) << r.output;
+  fs::remove_all(run);
+}
+
 TEST(TrainCli, SigintWritesACheckpointAndExitsCleanly) {
   const fs::path out = test::fresh_dir("train_sigint");
   const std::string cmd = "cd '" + std::string(CDDS_SOURCE_DIR) + "' && exec '" + CDDS_BINARY +

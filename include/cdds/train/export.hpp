@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "cdds/deploy/actor_model.hpp"
 #include "cdds/nn/mlp.hpp"
@@ -23,11 +24,19 @@ namespace cdds::train {
 // `cdds export`: writes the actor of the run in `run_dir` to `out` in the deployment format.
 // which = "latest": the actor of the run's checkpoint.h5 (the end of the run, or where it was
 // interrupted); "best": the run's best_actor.h5 (best periodic evaluation return), re-validated;
-// "selected": the run's selected_actor.h5 (tools/select_actor.sh), re-validated.
+// "selected": the run's selected_actor.h5 (tools/select_actor.sh), re-validated; "average": the
+// mean weights of the run's last `average_last` snapshots (snapshots/actor_<steps>.h5, see
+// checkpoint.snapshot_every), with the last one's metadata (average_actors below).
 // `overrides` (cdds export --output-filter, --arbitration) then replace the filter and the
 // arbitration; the result is validated before it is written (InputError naming the item).
 void export_run(const std::string& run_dir, const std::string& out, const std::string& which,
-                const std::string& git_revision, const DeployConfig& overrides = {});
+                const std::string& git_revision, const DeployConfig& overrides = {},
+                int average_last = 5);
+
+// The element-wise mean of the actors' weights and biases (summed in double), with the last
+// actor's metadata: stochastic weight averaging (Izmailov et al. 2018) over the snapshots of one
+// run. InputError if `paths` is empty, a file does not load, or the layers or activations differ.
+deploy::ActorModel average_actors(const std::vector<std::string>& paths);
 
 // `cdds export --actor`: an exported actor.h5 again, with `overrides` applied to its deployment
 // settings (the weights, the LiDAR and the chair are kept); validated before it is written.
