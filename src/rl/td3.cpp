@@ -72,7 +72,8 @@ void Td3::compute_target(const Batch& b, Eigen::Matrix<float, 1, Eigen::Dynamic>
     return std::clamp(a, -1.f, 1.f);
   });
 
-  // 2. Clipped double-Q target: y = r + gamma * not_done * min(Q1'(s', a'), Q2'(s', a')).
+  // 2. Clipped double-Q target: y = r + gamma * not_done * min(Q1'(s', a'), Q2'(s', a')),
+  //    or with target_min_weight beta < 1, beta * min + (1 - beta) * max.
   //    The twin target critics run on two threads if `twin`.
 #pragma omp parallel sections num_threads(2) if (twin)
   {
@@ -84,7 +85,14 @@ void Td3::compute_target(const Batch& b, Eigen::Matrix<float, 1, Eigen::Dynamic>
   const auto& tq1 = target_q1_cache_.h.back();
   const auto& tq2 = target_q2_cache_.h.back();
   y.resize(b.reward.size());
-  y.array() = b.reward.array() + (b.not_done.array() * gamma) * tq1.array().min(tq2.array());
+  if (config_.target_min_weight >= 1.0) {
+    y.array() = b.reward.array() + (b.not_done.array() * gamma) * tq1.array().min(tq2.array());
+  } else {
+    const float beta = static_cast<float>(config_.target_min_weight);
+    y.array() = b.reward.array() + (b.not_done.array() * gamma) *
+                                       (beta * tq1.array().min(tq2.array()) +
+                                        (1.f - beta) * tq1.array().max(tq2.array()));
+  }
 }
 
 UpdateStats Td3::update(const Batch& b) {

@@ -11,6 +11,7 @@ Td3Config parse_td3(io::MapReader& r) {
   c.noise_clip = r.get_in<double>("noise_clip", c.noise_clip, 0.0, 10.0);
   c.batch_size = r.get_in<int>("batch_size", c.batch_size, 1, 1 << 20);
   c.max_grad_norm = r.get_in<double>("max_grad_norm", c.max_grad_norm, 0.0, 1e12);
+  c.target_min_weight = r.get_in<double>("target_min_weight", c.target_min_weight, 0.0, 1.0);
   c.actor_adam.lr = r.get_in<double>("actor_lr", c.actor_adam.lr, 0.0, 1.0);
   c.critic_adam.lr = r.get_in<double>("critic_lr", c.critic_adam.lr, 0.0, 1.0);
   const double b1 = r.get_in<double>("adam_beta1", 0.9, 0.0, 0.999999);

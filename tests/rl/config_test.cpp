@@ -34,6 +34,7 @@ TEST(Td3Config, DefaultsAreTheReferenceOnes) {
   EXPECT_EQ(c.policy_delay, 2);
   EXPECT_DOUBLE_EQ(c.target_noise, 0.2);
   EXPECT_DOUBLE_EQ(c.noise_clip, 0.5);
+  EXPECT_DOUBLE_EQ(c.target_min_weight, 1.0);
   EXPECT_DOUBLE_EQ(c.tau, 0.005);
   EXPECT_DOUBLE_EQ(c.gamma, 0.99);
   EXPECT_DOUBLE_EQ(c.actor_adam.lr, 3e-4);
@@ -49,6 +50,8 @@ TEST(Td3Config, ReadsValuesAndNamesBadOnes) {
   EXPECT_DOUBLE_EQ(c.actor_adam.lr, 0.001);
   EXPECT_DOUBLE_EQ(c.critic_adam.lr, 0.002);
   EXPECT_EQ(error_of("td3:\n  tau: 2\n", "td3"), "c.yaml:2: td3.tau: must be in [0, 1], got 2");
+  EXPECT_EQ(error_of("td3:\n  target_min_weight: 1.5\n", "td3"),
+            "c.yaml:2: td3.target_min_weight: must be in [0, 1], got 1.5");
   EXPECT_EQ(error_of("td3:\n  policy_dealy: 2\n", "td3"),
             "c.yaml:2: td3.policy_dealy: unknown key (did you mean \"td3.policy_delay\"?)");
 }

@@ -146,6 +146,37 @@ TEST(Td3, TargetIsClippedDoubleQWithNotDone) {
   EXPECT_EQ(y[3], 3.f);
 }
 
+TEST(Td3, TargetMinWeightBlendsTheMinAndTheMaxOfTheTwinTargets) {
+  Td3Config cfg;
+  cfg.target_noise = 0;
+  cfg.gamma = 0.9;
+  cfg.target_min_weight = 0.75;
+  const NetworksConfig nets = tiny_nets(3, 1, 0);
+  Td3 td3(cfg, nets, 3, 1, 5);
+  Rng rng(1);
+  Batch b = random_batch(rng, 3, 1, 4);
+  b.reward << 1.f, -2.f, 0.5f, 3.f;
+  b.not_done << 1.f, 0.f, 1.f, 1.f;
+  Eigen::Matrix<float, 1, Eigen::Dynamic> y;
+  td3.compute_target(b, y);
+  MlpCache ca, c1, c2;
+  const Eigen::MatrixXf a = td3.actor_target().forward(b.next_obs, nullptr, ca);
+  const Eigen::MatrixXf q1 = td3.critic1_target().forward(b.next_obs, &a, c1);
+  const Eigen::MatrixXf q2 = td3.critic2_target().forward(b.next_obs, &a, c2);
+  for (int j = 0; j < 4; ++j) {
+    const float lo = std::min(q1(0, j), q2(0, j)), hi = std::max(q1(0, j), q2(0, j));
+    ASSERT_GT(hi - lo, 1e-4f) << j;  // the twins disagree, so the weight shows
+    EXPECT_NEAR(y[j], b.reward[j] + 0.9f * b.not_done[j] * (0.75f * lo + 0.25f * hi), 1e-6f) << j;
+  }
+  EXPECT_EQ(y[1], -2.f);  // terminal: no bootstrap
+  // Weight 1 is the clipped double Q, bit for bit.
+  cfg.target_min_weight = 1.0;
+  Td3 clipped(cfg, nets, 3, 1, 5);
+  clipped.compute_target(b, y);
+  for (int j = 0; j < 4; ++j)
+    EXPECT_EQ(y[j], b.reward[j] + (b.not_done[j] * 0.9f) * std::min(q1(0, j), q2(0, j))) << j;
+}
+
 TEST(Td3, TargetNoiseIsClippedAndTheActionStaysInRange) {
   Td3Config cfg;
   cfg.target_noise = 5.0;  // huge: almost every draw hits the clip

@@ -17,11 +17,15 @@ struct Td3Config {
   nn::AdamSpec actor_adam;    // actor optimiser (lr default 3e-4, betas 0.9/0.999, eps 1e-8)
   nn::AdamSpec critic_adam;   // optimiser of each critic (same defaults)
   double max_grad_norm = 0;   // clip each step's gradient norm (twin critics jointly); 0 = off
+  // Weight beta of min(Q1', Q2') in the target, against their max: y = r + gamma * not_done *
+  // (beta * min + (1 - beta) * max), in [0, 1]; default 1 = TD3's clipped double Q. Below 1
+  // the target is less pessimistic (weighted double Q, as in WD3, He and Hou 2020).
+  double target_min_weight = 1.0;
 };
 
 // Reads the `td3:` mapping:
 //   gamma, tau, policy_delay, target_noise, noise_clip, batch_size, max_grad_norm,
-//   actor_lr, critic_lr, adam_beta1, adam_beta2, adam_eps
+//   target_min_weight, actor_lr, critic_lr, adam_beta1, adam_beta2, adam_eps
 // and rejects unknown keys.
 Td3Config parse_td3(io::MapReader& r);
 
