@@ -115,66 +115,61 @@ TEST(Td3Losses, ActorLossGradientMatchesFiniteDifferences) {
   }
 }
 
-TEST(Td3, TargetIsClippedDoubleQWithNotDone) {
+// The target of a Td3 without smoothing noise (gamma 0.9, the given target_min_weight) on a
+// fixed batch of 4 transitions, and the target networks' outputs recomputed by hand from the
+// public target networks.
+struct TargetCase {
+  Batch b;
+  Eigen::Matrix<float, 1, Eigen::Dynamic> y;
+  Eigen::MatrixXf a, q1, q2, last_target_action;
+};
+TargetCase target_case(double target_min_weight, const Eigen::Vector4f& not_done) {
   Td3Config cfg;
   cfg.target_noise = 0;  // no smoothing: the target action is the target actor's
   cfg.gamma = 0.9;
+  cfg.target_min_weight = target_min_weight;
   const NetworksConfig nets = tiny_nets(3, 1, 0);
   Td3 td3(cfg, nets, 3, 1, 5);
   Rng rng(1);
-  Batch b = random_batch(rng, 3, 1, 4);
-  b.reward << 1.f, -2.f, 0.5f, 3.f;
-  b.not_done << 1.f, 0.f, 1.f, 0.f;
-  Eigen::Matrix<float, 1, Eigen::Dynamic> y;
-  td3.compute_target(b, y);
-  // Recompute by hand from the public target networks.
+  TargetCase c;
+  c.b = random_batch(rng, 3, 1, 4);
+  c.b.reward << 1.f, -2.f, 0.5f, 3.f;
+  c.b.not_done = not_done.transpose();
+  td3.compute_target(c.b, c.y);
+  c.last_target_action = td3.last_target_action();
   MlpCache ca, c1, c2;
-  const Eigen::MatrixXf a = td3.actor_target().forward(b.next_obs, nullptr, ca);
-  const Eigen::MatrixXf q1 = td3.critic1_target().forward(b.next_obs, &a, c1);
-  const Eigen::MatrixXf q2 = td3.critic2_target().forward(b.next_obs, &a, c2);
-  EXPECT_LT((td3.last_target_action() - a).cwiseAbs().maxCoeff(), 1e-6f);
-  bool took_each = false, took_q1 = false, took_q2 = false;
+  c.a = td3.actor_target().forward(c.b.next_obs, nullptr, ca);
+  c.q1 = td3.critic1_target().forward(c.b.next_obs, &c.a, c1);
+  c.q2 = td3.critic2_target().forward(c.b.next_obs, &c.a, c2);
+  return c;
+}
+
+TEST(Td3, TargetIsClippedDoubleQWithNotDone) {
+  const TargetCase c = target_case(1.0, Eigen::Vector4f(1.f, 0.f, 1.f, 0.f));
+  EXPECT_LT((c.last_target_action - c.a).cwiseAbs().maxCoeff(), 1e-6f);
+  bool took_q1 = false, took_q2 = false;
   for (int j = 0; j < 4; ++j) {
-    const float m = std::min(q1(0, j), q2(0, j));
-    took_q1 |= q1(0, j) < q2(0, j);
-    took_q2 |= q2(0, j) < q1(0, j);
-    EXPECT_NEAR(y[j], b.reward[j] + 0.9f * b.not_done[j] * m, 1e-6f) << j;
+    const float m = std::min(c.q1(0, j), c.q2(0, j));
+    took_q1 |= c.q1(0, j) < c.q2(0, j);
+    took_q2 |= c.q2(0, j) < c.q1(0, j);
+    EXPECT_NEAR(c.y[j], c.b.reward[j] + 0.9f * c.b.not_done[j] * m, 1e-6f) << j;
+    // bit for bit the expression TD3's reference computes
+    EXPECT_EQ(c.y[j], c.b.reward[j] + (c.b.not_done[j] * 0.9f) * m) << j;
   }
-  took_each = took_q1 || took_q2;
-  EXPECT_TRUE(took_each);
-  EXPECT_EQ(y[1], -2.f);  // terminal: no bootstrap
-  EXPECT_EQ(y[3], 3.f);
+  EXPECT_TRUE(took_q1 || took_q2);
+  EXPECT_EQ(c.y[1], -2.f);  // terminal: no bootstrap
+  EXPECT_EQ(c.y[3], 3.f);
 }
 
 TEST(Td3, TargetMinWeightBlendsTheMinAndTheMaxOfTheTwinTargets) {
-  Td3Config cfg;
-  cfg.target_noise = 0;
-  cfg.gamma = 0.9;
-  cfg.target_min_weight = 0.75;
-  const NetworksConfig nets = tiny_nets(3, 1, 0);
-  Td3 td3(cfg, nets, 3, 1, 5);
-  Rng rng(1);
-  Batch b = random_batch(rng, 3, 1, 4);
-  b.reward << 1.f, -2.f, 0.5f, 3.f;
-  b.not_done << 1.f, 0.f, 1.f, 1.f;
-  Eigen::Matrix<float, 1, Eigen::Dynamic> y;
-  td3.compute_target(b, y);
-  MlpCache ca, c1, c2;
-  const Eigen::MatrixXf a = td3.actor_target().forward(b.next_obs, nullptr, ca);
-  const Eigen::MatrixXf q1 = td3.critic1_target().forward(b.next_obs, &a, c1);
-  const Eigen::MatrixXf q2 = td3.critic2_target().forward(b.next_obs, &a, c2);
+  const TargetCase c = target_case(0.75, Eigen::Vector4f(1.f, 0.f, 1.f, 1.f));
   for (int j = 0; j < 4; ++j) {
-    const float lo = std::min(q1(0, j), q2(0, j)), hi = std::max(q1(0, j), q2(0, j));
+    const float lo = std::min(c.q1(0, j), c.q2(0, j)), hi = std::max(c.q1(0, j), c.q2(0, j));
     ASSERT_GT(hi - lo, 1e-4f) << j;  // the twins disagree, so the weight shows
-    EXPECT_NEAR(y[j], b.reward[j] + 0.9f * b.not_done[j] * (0.75f * lo + 0.25f * hi), 1e-6f) << j;
+    EXPECT_NEAR(c.y[j], c.b.reward[j] + 0.9f * c.b.not_done[j] * (0.75f * lo + 0.25f * hi),
+                1e-6f) << j;
   }
-  EXPECT_EQ(y[1], -2.f);  // terminal: no bootstrap
-  // Weight 1 is the clipped double Q, bit for bit.
-  cfg.target_min_weight = 1.0;
-  Td3 clipped(cfg, nets, 3, 1, 5);
-  clipped.compute_target(b, y);
-  for (int j = 0; j < 4; ++j)
-    EXPECT_EQ(y[j], b.reward[j] + (b.not_done[j] * 0.9f) * std::min(q1(0, j), q2(0, j))) << j;
+  EXPECT_EQ(c.y[1], -2.f);  // terminal: no bootstrap
 }
 
 TEST(Td3, TargetNoiseIsClippedAndTheActionStaysInRange) {
