@@ -254,6 +254,14 @@ TEST(TrainCli, ExportAveragesTheLastSnapshotsWeightForWeight) {
     EXPECT_NE(r.output.find("--last"), std::string::npos) << bad << ": " << r.output;
     EXPECT_FALSE(fs::exists(bad_out)) << bad;
   }
+  // An actor of other layers among the snapshots (the shipped one, 128 x 128): named, no output.
+  fs::copy_file(std::string(CDDS_SOURCE_DIR) + "/policies/cdds_default.h5",
+                run / "snapshots" / "actor_999999999.h5");
+  r = run_cdds("export --run " + run.string() + " --which average --last 2 --out " +
+               bad_out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("actor_999999999.h5: its layers differ"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(bad_out));
   fs::remove_all(run / "snapshots");
   r = run_cdds("export --run " + run.string() + " --which average --out " + bad_out.string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
