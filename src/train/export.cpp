@@ -68,12 +68,12 @@ deploy::ActorModel make_actor_model(const nn::Mlp& actor, const RunConfig& confi
 
 }  // namespace cdds::train
 
-#include <algorithm>
 #include <filesystem>
 #include <vector>
 
 #include "cdds/rl/td3.hpp"
 #include "cdds/train/checkpoint.hpp"
+#include "cdds/train/snapshots.hpp"
 
 namespace cdds::train {
 
@@ -123,15 +123,8 @@ void export_run(const std::string& run_dir, const std::string& out, const std::s
       throw InputError("--last: expected a positive number of snapshots, got " +
                        std::to_string(average_last));
     std::vector<std::string> snaps;
-    std::error_code ec;
-    if (fs::is_directory(dir / "snapshots", ec)) {
-      for (const auto& entry : fs::directory_iterator(dir / "snapshots")) {
-        const std::string name = entry.path().filename().string();
-        if (name.rfind("actor_", 0) == 0 && entry.path().extension() == ".h5")
-          snaps.push_back(entry.path().string());
-      }
-    }
-    std::sort(snaps.begin(), snaps.end());  // actor_<9-digit steps>.h5: by step
+    for (const auto& snapshot : list_snapshots(dir / "snapshots"))
+      snaps.push_back(snapshot.second.string());
     if (static_cast<int>(snaps.size()) < average_last)
       throw InputError("--run " + run_dir + ": --last " + std::to_string(average_last) +
                        " snapshots asked, snapshots/ holds " + std::to_string(snaps.size()) +

@@ -22,6 +22,7 @@
 #include "cdds/train/interrupt.hpp"
 #include "cdds/train/progress.hpp"
 #include "cdds/train/run_config.hpp"
+#include "cdds/train/snapshots.hpp"
 
 namespace cdds::train {
 
@@ -105,24 +106,12 @@ void truncate_csv(const fs::path& path, int64_t episodes) {
   io::write_text_atomic(path.string(), kept);
 }
 
-// snapshots/actor_<env steps, 9 digits>.h5: names sort by step.
-std::string snapshot_name(int64_t env_steps) {
-  char name[40];
-  std::snprintf(name, sizeof name, "actor_%09lld.h5", static_cast<long long>(env_steps));
-  return name;
-}
-
 // After a resume, snapshots written past the checkpoint (by a run killed without a clean stop)
 // go away, as the CSV rows do: the resumed run writes its own.
 void remove_snapshots_after(const fs::path& snapshots, int64_t env_steps) {
   std::error_code ec;
-  if (!fs::is_directory(snapshots, ec)) return;
-  for (const auto& entry : fs::directory_iterator(snapshots)) {
-    const std::string name = entry.path().filename().string();
-    long long steps = 0;
-    if (std::sscanf(name.c_str(), "actor_%lld.h5", &steps) == 1 && steps > env_steps)
-      fs::remove(entry.path(), ec);
-  }
+  for (const auto& [steps, path] : list_snapshots(snapshots))
+    if (steps > env_steps) fs::remove(path, ec);
 }
 
 struct Evaluation {
