@@ -102,12 +102,22 @@ std::array<double, 3> parse_backup(const std::string& text) {
   return {*after, *distance, *speed};
 }
 
+// "START_FREE" (m, in [0, 2]) or "off".
+std::pair<bool, double> parse_seen_only(const std::string& text) {
+  if (text == "off") return {false, deploy::GuardSpec{}.start_free};
+  const std::optional<double> start = parse_number(text);
+  if (!start || !(*start >= 0 && *start <= 2))
+    throw InputError("--seen-only: expected START_FREE with 0 <= START_FREE <= 2 m, or off; got \"" +
+                     text + "\"");
+  return {true, *start};
+}
+
 }  // namespace
 
 void register_export(CLI::App& app) {
   struct Options {
     std::string run, actor, out, which = "best";
-    std::string output_filter, arbitration, guard, backup;
+    std::string output_filter, arbitration, guard, backup, seen_only;
     int last = 5;
   };
   auto opt = std::make_shared<Options>();
@@ -118,7 +128,8 @@ void register_export(CLI::App& app) {
   CLI::Option* actor = cmd->add_option(
       "--actor", opt->actor,
       "An exported actor.h5 instead of a run: written again with the deployment settings "
-      "given (--output-filter, --arbitration, --guard, --backup), its weights unchanged");
+      "given (--output-filter, --arbitration, --guard, --backup, --seen-only), its weights "
+      "unchanged");
   run->excludes(actor);
   actor->excludes(run);
   cmd->add_option("--out", opt->out, "Output file")->required();
@@ -145,6 +156,10 @@ void register_export(CLI::App& app) {
                   "AFTER:DISTANCE:SPEED (s, m, m/s) or off: the guard backs the chair up DISTANCE at "
                   "SPEED, steered by the user, once it has stood AFTER seconds while the user "
                   "pushes forward (docs/formats.md, \"Footprint guard\")");
+  cmd->add_option("--seen-only", opt->seen_only,
+                  "START_FREE (m) or off: the guard lets no command take the footprint where the "
+                  "chair has not been nor the LiDAR seen through, taking START_FREE m around "
+                  "where a run starts as free (docs/formats.md, \"Footprint guard\")");
   cmd->callback([opt, run, actor, last, cmd] {
     if (run->count() == 0 && actor->count() == 0)
       throw InputError("export: give --run DIR or --actor FILE");
@@ -162,6 +177,7 @@ void register_export(CLI::App& app) {
     if (!opt->arbitration.empty()) o.arbitration = parse_arbitration(opt->arbitration);
     if (!opt->guard.empty()) o.guard = parse_guard(opt->guard);
     if (!opt->backup.empty()) o.backup = parse_backup(opt->backup);
+    if (!opt->seen_only.empty()) o.seen_only = parse_seen_only(opt->seen_only);
     if (actor->count() > 0) {
       train::export_actor(opt->actor, opt->out, o);
       std::printf("wrote %s (the actor of %s)\n", opt->out.c_str(), opt->actor.c_str());

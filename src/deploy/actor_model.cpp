@@ -129,6 +129,9 @@ void validate_meta(const PolicyMeta& m, const std::string& source) {
     bad(source, "meta/guard_backup_speed",
         "must be in (0, v_max = " + number(m.v_max) + "] m/s, got " + number(g.backup_speed));
   }
+  if (!(g.start_free >= 0 && g.start_free <= 2)) {
+    bad(source, "meta/guard_start_free", "must be in [0, 2] m, got " + number(g.start_free));
+  }
   const ChairModel& ch = m.chair;
   const std::pair<const char*, double> positive[] = {
       {"meta/chair_length", ch.length},        {"meta/chair_width", ch.width},
@@ -164,13 +167,14 @@ void validate_meta(const PolicyMeta& m, const std::string& source) {
 template <class Meta>
 auto guard_items(Meta& m) {
   using Ptr = decltype(&m.guard.horizon);
-  return std::array<std::pair<const char*, Ptr>, 15>{{
+  return std::array<std::pair<const char*, Ptr>, 16>{{
       {"meta/guard_horizon", &m.guard.horizon},
       {"meta/guard_margin", &m.guard.margin},
       {"meta/guard_memory", &m.guard.memory},
       {"meta/guard_backup_after", &m.guard.backup_after},
       {"meta/guard_backup_distance", &m.guard.backup_distance},
       {"meta/guard_backup_speed", &m.guard.backup_speed},
+      {"meta/guard_start_free", &m.guard.start_free},
       {"meta/chair_length", &m.chair.length},
       {"meta/chair_width", &m.chair.width},
       {"meta/lidar_mount_x", &m.chair.lidar_x},
@@ -303,6 +307,8 @@ void save_actor(const std::string& path, const ActorModel& model) {
   for (const auto& [name, value] : guard_items(m)) f.write(name, value, {});
   const int64_t motor_steps = m.chair.motor_steps;
   f.write("meta/motor_steps", &motor_steps, {});
+  const int64_t seen_only = m.guard.seen_only ? 1 : 0;
+  f.write("meta/guard_seen_only", &seen_only, {});
   f.write_string("meta/config_hash", m.config_hash);
   f.write_string("meta/git_revision", m.git_revision);
   f.set_attribute("", "format", kActorFormat);
@@ -406,6 +412,12 @@ ActorModel load_actor(const std::string& path) {
     if (f.has(name)) *value = f.read_double(name);
   }
   if (f.has("meta/motor_steps")) m.chair.motor_steps = read_count(f, "meta/motor_steps");
+  if (f.has("meta/guard_seen_only")) {
+    const int64_t seen_only = f.read_int64("meta/guard_seen_only");
+    if (seen_only != 0 && seen_only != 1)
+      bad(path, "meta/guard_seen_only", "must be 0 or 1, got " + std::to_string(seen_only));
+    m.guard.seen_only = seen_only == 1;
+  }
   m.config_hash = f.read_string("meta/config_hash");
   m.git_revision = f.read_string("meta/git_revision");
   if (m.obs_layout.empty()) bad(path, "meta/obs_layout", "is empty");

@@ -10,6 +10,7 @@ namespace cdds::deploy {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPointSpacing = kPi / 180;  // rad, widest beam group of one stored point
 constexpr double kCell = 0.01;               // m, de-duplication cell
 constexpr double kFloor = 0.01;              // m, but no command brings it closer than this
@@ -26,6 +27,13 @@ constexpr double kStopped = 1e-3;        // rad/s: a wheel speed the prediction 
 // rest below this measured speed (m/s).
 constexpr double kForwardShare = 0.05;
 constexpr double kAtRest = 0.02;
+// Known free space (step 7): its cells (m) and window (cells a side, 5.12 m), how far from the
+// LiDAR a beam marks it (m), and how far around the footprint where it stands a command may
+// take the footprint's edge without it (m).
+constexpr double kFreeCell = 0.04;
+constexpr int kFreeSide = 128;
+constexpr double kSeenRange = 2.0;
+constexpr double kKnownSkip = 0.02;
 
 // Moves the pose (x, y, theta) along the arc of constant (v, omega) for dt seconds.
 void integrate(double v, double omega, double dt, double* x, double* y, double* theta) {
@@ -86,6 +94,20 @@ FootprintGuard::FootprintGuard(const GuardSpec& spec, const ChairModel& chair,
   path_.assign(static_cast<size_t>(kMaxSamples), Pose{});
   work_x_.reserve(kMaxPoints);
   work_y_.reserve(kMaxPoints);
+  if (spec_.seen_only) {
+    free_ = FreeSpace(kFreeCell, kFreeSide);
+    // The footprint's edge, walked corner to corner, a point at least every cell.
+    const double hl = chair_.length / 2, hw = chair_.width / 2;
+    const std::array<double, 5> cx = {hl, -hl, -hl, hl, hl}, cy = {hw, hw, -hw, -hw, hw};
+    for (size_t e = 0; e < 4; ++e) {
+      const double dx = cx[e + 1] - cx[e], dy = cy[e + 1] - cy[e];
+      const int pieces = static_cast<int>(std::ceil(std::hypot(dx, dy) / kFreeCell));
+      for (int k = 0; k < pieces; ++k) {
+        outline_x_.push_back(cx[e] + dx * k / pieces);
+        outline_y_.push_back(cy[e] + dy * k / pieces);
+      }
+    }
+  }
 }
 
 void FootprintGuard::clear() {
@@ -99,6 +121,7 @@ void FootprintGuard::clear() {
   blocked_ = backup_left_ = 0;
   backed_up_ = false;
   driven_ = 0;
+  free_.clear();
   work_x_.clear();
   work_y_.clear();
 }
@@ -164,6 +187,7 @@ double FootprintGuard::too_close(double bearing) const {
 
 void FootprintGuard::observe(const float* ranges, double v_chair, double omega_chair) {
   if (!enabled()) return;
+  const bool starting = !has_speeds_;  // the run's first scan
   if (has_speeds_) {
     advance(v_chair, omega_chair);
     driven_ = std::max(0.0, driven_ + (v_ + v_chair) / 2 * ctx_.control_period);
@@ -175,6 +199,11 @@ void FootprintGuard::observe(const float* ranges, double v_chair, double omega_c
   ++stamp_;
   next_x_.clear();
   next_y_.clear();
+  if (spec_.seen_only) {
+    // Where the footprint stands is free; at a run's start, so is start_free around it.
+    const double grow = starting ? spec_.start_free : 0.0;
+    free_.mark_rectangle(x_, y_, c, s, chair_.length / 2 + grow, chair_.width / 2 + grow);
+  }
 
   // This scan's returns first: they win their cells. Two neighbouring returns closer than
   // kJoin are taken as one surface, filled in every kCell: a wall seen at a glancing angle has
@@ -183,18 +212,25 @@ void FootprintGuard::observe(const float* ranges, double v_chair, double omega_c
   double last_x = 0, last_y = 0;  // the previous group's return, chair frame
   for (int first = 0; first < ctx_.beams; first += stride_) {
     int best = -1;
-    for (int i = first; i < std::min(first + stride_, ctx_.beams); ++i) {
+    bool unread = false;  // a beam of the group read NaN
+    const int last = std::min(first + stride_, ctx_.beams);
+    for (int i = first; i < last; ++i) {
       const float r = ranges[i];
+      unread = unread || std::isnan(r);
       if (!(r < ctx_.range_max)) continue;  // no return, +inf or NaN
       if (best < 0 || r < ranges[best]) best = i;
     }
     if (best < 0) {
+      // Nothing within range_max: free along the group's middle, unless a beam did not read.
+      if (spec_.seen_only && !unread)
+        mark_ray(-ctx_.fov / 2 + (first + last) / 2.0 * ctx_.fov / ctx_.beams, kSeenRange);
       has_last = false;
       continue;
     }
     const double a = -ctx_.fov / 2 + (best + 0.5) * ctx_.fov / ctx_.beams;
     // (The scan is float: its clipped ranges may sit a rounding above the double range_min.)
     const double range = ranges[best] > ctx_.range_min + 1e-6 ? ranges[best] : too_close(a);
+    if (spec_.seen_only) mark_ray(a, range);
     const double px = chair_.lidar_x + range * std::cos(a);
     const double py = chair_.lidar_y + range * std::sin(a);
     const double gap = std::hypot(px - last_x, py - last_y);
@@ -244,6 +280,37 @@ void FootprintGuard::observe(const float* ranges, double v_chair, double omega_c
     work_x_.push_back(static_cast<float>(lx));
     work_y_.push_back(static_cast<float>(ly));
   }
+}
+
+void FootprintGuard::mark_ray(double bearing, double range) {
+  const double c = std::cos(theta_), s = std::sin(theta_);
+  const double r = std::min(range, kSeenRange);
+  const double ex = chair_.lidar_x + r * std::cos(bearing);
+  const double ey = chair_.lidar_y + r * std::sin(bearing);
+  free_.mark_segment(x_ + c * chair_.lidar_x - s * chair_.lidar_y,
+                     y_ + s * chair_.lidar_x + c * chair_.lidar_y, x_ + c * ex - s * ey,
+                     y_ + s * ex + c * ey);
+}
+
+bool FootprintGuard::known_free(double x, double y) const {
+  const double c = std::cos(theta_), s = std::sin(theta_);
+  return spec_.seen_only && free_.known_free(x_ + c * x - s * y, y_ + s * x + c * y);
+}
+
+bool FootprintGuard::path_known_free(int n, double x_limit) const {
+  const double c = std::cos(theta_), s = std::sin(theta_);
+  const double skip2 = kKnownSkip * kKnownSkip;
+  for (int k = 0; k < n; ++k) {
+    const Pose& p = path_[static_cast<size_t>(k)];
+    for (size_t i = 0; i < outline_x_.size(); ++i) {
+      // The edge point in the current chair frame, then in the odometry frame.
+      const double x = p.x + p.c * outline_x_[i] - p.s * outline_y_[i];
+      const double y = p.y + p.s * outline_x_[i] + p.c * outline_y_[i];
+      if (x >= x_limit || outside2(x, y) <= skip2) continue;
+      if (!free_.known_free(x_ + c * x - s * y, y_ + s * x + c * y)) return false;
+    }
+  }
+  return true;
 }
 
 double FootprintGuard::clearance_now() const {
@@ -353,7 +420,8 @@ bool FootprintGuard::back_up(double omega_user, double* v, double* omega) {
   const double need = needed_clearance();
   const double steer = std::min(std::max(omega_user, -ctx_.omega_max), ctx_.omega_max);
   for (double w : {steer, 0.0}) {
-    if (predicted_clearance(-spec_.backup_speed, w, need) >= need) {
+    if (predicted_clearance(-spec_.backup_speed, w, need) >= need &&
+        (!spec_.seen_only || path_known_free(predict(-spec_.backup_speed, w), kInf))) {
       *v = -spec_.backup_speed;
       *omega = w;
       --backup_left_;
@@ -371,10 +439,16 @@ double FootprintGuard::needed_clearance() const {
   return std::min(spec_.margin, std::max(now / 2, std::min(now, kFloor)));
 }
 
+bool FootprintGuard::passes(double v, double omega, double need) const {
+  if (predicted_clearance(v, omega, need) < need) return false;
+  // Ahead of the LiDAR is this scan's view: what is there and not a point is free.
+  return !spec_.seen_only || path_known_free(predict(v, omega), chair_.lidar_x);
+}
+
 bool FootprintGuard::choose(double* v, double* omega) const {
   if (!enabled() || work_x_.empty()) return false;
   const double need = needed_clearance();
-  if (predicted_clearance(*v, *omega, need) >= need) return false;
+  if (passes(*v, *omega, need)) return false;
 
   constexpr std::array<double, 5> kScales = {1.0, 0.75, 0.5, 0.25, 0.0};
   constexpr int kTurns = 11;
@@ -401,7 +475,7 @@ bool FootprintGuard::choose(double* v, double* omega) const {
             });
   const Candidate* chosen = nullptr;
   for (size_t i = 0; i < n && chosen == nullptr; ++i) {
-    if (predicted_clearance(candidates[i].v, candidates[i].omega, need) >= need)
+    if (passes(candidates[i].v, candidates[i].omega, need))
       chosen = &candidates[i];
   }
   if (chosen == nullptr) {  // none keeps the clearance: the emergency stop

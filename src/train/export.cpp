@@ -22,6 +22,12 @@ void apply(const DeployConfig& o, deploy::PolicyMeta* m) {
     m->guard.backup_distance = (*o.backup)[1];
     m->guard.backup_speed = (*o.backup)[2];
   }
+  if (o.seen_only) {
+    if (o.seen_only->first && !(m->guard.horizon > 0))
+      throw InputError("--seen-only: the actor has no footprint guard (give --guard)");
+    m->guard.seen_only = o.seen_only->first;
+    m->guard.start_free = o.seen_only->second;
+  }
 }
 
 }  // namespace

@@ -170,7 +170,7 @@ TEST_F(ActorModelTest, ObservationHistoryRoundTripsAndIsValidated) {
 
 TEST_F(ActorModelTest, GuardAndChairRoundTripAndAreValidated) {
   ActorModel m = model_;
-  m.meta.guard = {0.2, 0.04, 1.5, 0.4, 0.25, 0.2};
+  m.meta.guard = {0.2, 0.04, 1.5, 0.4, 0.25, 0.2, true, 0.5};
   m.meta.chair.length = 1.2;
   m.meta.chair.half_track = 0.3;
   m.meta.chair.wheel_accel_max = 5;
@@ -185,6 +185,8 @@ TEST_F(ActorModelTest, GuardAndChairRoundTripAndAreValidated) {
   EXPECT_EQ(back.meta.guard.backup_after, 0.4);
   EXPECT_EQ(back.meta.guard.backup_distance, 0.25);
   EXPECT_EQ(back.meta.guard.backup_speed, 0.2);
+  EXPECT_TRUE(back.meta.guard.seen_only);
+  EXPECT_EQ(back.meta.guard.start_free, 0.5);
   EXPECT_EQ(back.meta.chair.length, 1.2);
   EXPECT_EQ(back.meta.chair.half_track, 0.3);
   EXPECT_EQ(back.meta.chair.wheel_accel_max, 5);
@@ -195,6 +197,7 @@ TEST_F(ActorModelTest, GuardAndChairRoundTripAndAreValidated) {
   EXPECT_EQ(old.meta.chair.width, 0.7);
   EXPECT_EQ(old.meta.chair.motor_steps, 4);
   EXPECT_EQ(old.meta.guard.backup_after, 0.0);  // and no back-up
+  EXPECT_FALSE(old.meta.guard.seen_only);
   ActorModel bad = m;
   bad.meta.guard.horizon = -1;
   EXPECT_NE(error_of([&] { validate_actor(bad, "m"); }).find("meta/guard_horizon"),
@@ -214,6 +217,10 @@ TEST_F(ActorModelTest, GuardAndChairRoundTripAndAreValidated) {
   bad = m;
   bad.meta.guard.backup_speed = 2 * m.meta.v_max;  // faster than the chair goes
   EXPECT_NE(error_of([&] { validate_actor(bad, "m"); }).find("meta/guard_backup_speed"),
+            std::string::npos);
+  bad = m;
+  bad.meta.guard.start_free = 2.5;
+  EXPECT_NE(error_of([&] { validate_actor(bad, "m"); }).find("meta/guard_start_free"),
             std::string::npos);
   bad = m;
   bad.meta.chair.motor_steps = 0;

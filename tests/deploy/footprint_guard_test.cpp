@@ -306,8 +306,12 @@ TEST(FootprintGuard, OdometryFollowsAnArc) {
 }
 
 // The deployment's guard (0.1 s, 3 cm) with a back-up after `after` s.
-FootprintGuard backing_guard(double after, double distance = 0.3, double speed = 0.3) {
+// With `seen_only`, no space is taken as free at the start (start_free 0).
+FootprintGuard backing_guard(double after, double distance = 0.3, double speed = 0.3,
+                             bool seen_only = false) {
   GuardSpec spec;
+  spec.seen_only = seen_only;
+  spec.start_free = 0;
   spec.horizon = 0.1;
   spec.margin = 0.03;
   spec.backup_after = after;
@@ -375,12 +379,17 @@ TEST(FootprintGuard, BacksUpOutOfATrapTurningAsTheUserSteers) {
 TEST(FootprintGuard, BacksUpNoFartherThanItHasCome) {
   // From 0.5 m, less than the chair's length: it has not seen what is beside and behind it, and
   // holds. From 1.35 m, it stops a few centimetres short of the wall and backs up the ~0.22 m
-  // beyond its length that it has seen: 7 periods at 0.3 m/s, not the 10 of 0.3 m.
-  for (const auto& [gap, steps] : {std::pair<double, int>{0.5, 0}, {1.35, 7}}) {
-    FootprintGuard g = backing_guard(0.3);
-    TrueChair chair;
-    const BackUp b = first_back_up(loop(g, wall_ahead(gap), chair, 0.5, 0.0, 0.0, 60));
-    EXPECT_EQ(b.steps, steps) << gap;
+  // beyond its length that it has seen: 7 periods at 0.3 m/s, not the 10 of 0.3 m. With
+  // seen_only (and nothing taken as free at the start) one period less: the 7th period's
+  // prediction, braking included, would take the rear edge to within a free-space cell of where
+  // it started, and nothing behind that is known free.
+  for (const bool seen_only : {false, true}) {
+    for (const auto& [gap, steps] : {std::pair<double, int>{0.5, 0}, {1.35, seen_only ? 6 : 7}}) {
+      FootprintGuard g = backing_guard(0.3, 0.3, 0.3, seen_only);
+      TrueChair chair;
+      const BackUp b = first_back_up(loop(g, wall_ahead(gap), chair, 0.5, 0.0, 0.0, 60));
+      EXPECT_EQ(b.steps, steps) << gap << " " << seen_only;
+    }
   }
   // A back-up under way ends as soon as the user stops asking to go forward.
   FootprintGuard probe = backing_guard(0.3);
@@ -464,3 +473,46 @@ TEST(FootprintGuard, BacksUpStraightWhenTheUsersTurnWouldSwingTheRearIntoAWall) 
 }
 
 }  // namespace
+
+TEST(FootprintGuard, SeenOnlyTurnsTheFootprintOnlyWhereItHasBeenOrHasSeen) {
+  // A wall 1 m ahead, so that there is a point within reach. At the start, a turn on the spot
+  // swings the rear corners beside and behind the footprint, where the LiDAR has not looked:
+  // with seen_only and nothing taken as free there the guard turns no faster than keeps them
+  // within 2 cm of where they are; with start_free
+  // 0.6 m, or without seen_only, the turn passes. After driving its length and more past open
+  // space, the same turn passes: beside the chair was ahead of the LiDAR on the way.
+  const std::vector<Segment> world = wall_ahead(1.0 - 0.55);
+  auto turn_at_start = [&](bool seen_only, double start_free) {
+    GuardSpec spec;
+    spec.horizon = 0.1;
+    spec.margin = 0.03;
+    spec.seen_only = seen_only;
+    spec.start_free = start_free;
+    FootprintGuard g(spec, ChairModel{}, GuardContext{});
+    g.observe(scan_of(world, 0, 0, 0).data(), 0, 0);
+    double v = 0, w = 1.0;
+    g.apply(&v, &w);
+    return std::make_pair(v, w);
+  };
+  const auto held = turn_at_start(true, 0.0);  // a slow turn at most: within 2 cm of the footprint
+  EXPECT_EQ(held.first, 0.0);
+  EXPECT_LE(held.second, 0.2 + 1e-12);
+  EXPECT_EQ(turn_at_start(true, 0.6), std::make_pair(0.0, 1.0));
+  EXPECT_EQ(turn_at_start(false, 0.0), std::make_pair(0.0, 1.0));
+  EXPECT_FALSE(FootprintGuard(GuardSpec{}, ChairModel{}, GuardContext{}).known_free(0, 0));
+
+  GuardSpec spec;
+  spec.horizon = 0.1;
+  spec.margin = 0.03;
+  spec.seen_only = true;
+  spec.start_free = 0;
+  FootprintGuard g(spec, ChairModel{}, GuardContext{});
+  const std::vector<Segment> far = wall_ahead(3.2);  // ends 1 m ahead of O after 1.5 m
+  drive(g, far, 0.5, 31);
+  EXPECT_TRUE(g.known_free(-0.6, 0.4));   // beside and behind the rear: driven past
+  EXPECT_FALSE(g.known_free(0, 3.0));     // far to the side: never within the LiDAR's 2 m
+  g.observe(scan_of(far, 1.5, 0, 0).data(), 0, 0);
+  double v = 0, w = 1.0;
+  EXPECT_FALSE(g.apply(&v, &w));
+  EXPECT_EQ(w, 1.0);
+}

@@ -83,6 +83,14 @@ TEST(RunConfig, DeploySectionDefaultsToTheEnvAndIsValidated) {
   EXPECT_EQ(error_of(kBase + "deploy: {guard: {backup_after: 0.3, backup_speed: 0.5}}\n"),
             "cfg.yaml:3: deploy.guard.backup_speed: must be at most the chair's reverse limit, "
             "min(chair.v_max, chair.v_reverse) = 0.3 m/s, got 0.5");
+  EXPECT_FALSE(c.deploy.guard->seen_only);  // off unless asked
+  c = parse(kBase + "deploy: {guard: {seen_only: true, start_free: 0.4}}\n");
+  EXPECT_TRUE(c.deploy.guard->seen_only);
+  EXPECT_DOUBLE_EQ(c.deploy.guard->start_free, 0.4);
+  EXPECT_EQ(error_of(kBase + "deploy: {guard: {start_free: 3}}\n"),
+            "cfg.yaml:3: deploy.guard.start_free: must be in [0, 2], got 3");
+  EXPECT_NE(error_of(kBase + "deploy: {guard: {seen_only: maybe}}\n").find("deploy.guard.seen_only"),
+            std::string::npos);
 }
 
 TEST(RunConfig, OverridesAreValidatedTheSameWay) {

@@ -532,11 +532,24 @@ TEST(TrainCli, ExportCarriesTheArbitration) {
   exported = deploy::load_actor(b.string());
   EXPECT_DOUBLE_EQ(exported.meta.guard.horizon, 0.1);  // the guard stays
   EXPECT_DOUBLE_EQ(exported.meta.guard.backup_after, 0.0);
+  EXPECT_FALSE(exported.meta.guard.seen_only);
+  // The guard's seen-space check, on an exported actor and off again.
+  r = run_cdds("export --actor " + b.string() + " --out " + b.string() + " --seen-only 0.4");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  exported = deploy::load_actor(b.string());
+  EXPECT_TRUE(exported.meta.guard.seen_only);
+  EXPECT_DOUBLE_EQ(exported.meta.guard.start_free, 0.4);
+  EXPECT_DOUBLE_EQ(exported.meta.guard.horizon, 0.1);  // the guard stays
+  r = run_cdds("export --actor " + b.string() + " --out " + b.string() + " --seen-only off");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(deploy::load_actor(b.string()).meta.guard.seen_only);
   for (const char* bad : {"--arbitration 1:0.5", "--arbitration 1", "--output-filter 1",
                           "--output-filter 0.5:-1", "--output-filter 0.5:x", "--guard 0:0.05",
                           "--guard 0.3", "--guard 0.3:2", "--guard 0.3:0.05:99",
                           "--guard 0.3:0.05:x", "--backup 0.3", "--backup 0:0.3:0.2",
-                          "--backup 0.3:3:0.2", "--backup 0.3:0.3:0", "--backup 0.3:0.3:x"}) {
+                          "--backup 0.3:3:0.2", "--backup 0.3:0.3:0", "--backup 0.3:0.3:x",
+                          "--seen-only 3", "--seen-only -1", "--seen-only x",
+                          "--guard off --seen-only 0.6"}) {
     r = run_cdds("export --run " + out.string() + " --out " + c.string() + " " + bad);
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.output;
     EXPECT_NE(r.output.find(std::string(bad).substr(0, std::string(bad).find(' '))),

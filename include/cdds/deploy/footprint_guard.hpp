@@ -48,6 +48,15 @@
 //     predicted and checked against the remembered points like any command (steered, else
 //     straight), and the back-up ends early when neither keeps the clearance or when the
 //     user stops asking to go forward.
+//  7. Seen space (off unless seen_only): the remembered points are only what the LiDAR has
+//     hit, and a box's face it never looked at is not among them. With seen_only, the guard
+//     also keeps a grid of space known to be free (FreeSpace, 4 cm cells): where the footprint
+//     has been since clear(), where a beam has gone through within 2 m of the LiDAR, and, at a
+//     run's start, the `start_free` metres around the footprint (the chair starts where it
+//     can move). A command passes only if, along its prediction, the footprint's edge stays in
+//     that space wherever it is behind the LiDAR and more than 2 cm outside where the
+//     footprint stands: a turn that swings the rear or a side into an unseen corner does not
+//     pass. Each back-up step is checked the same way, along the whole edge.
 // Everything is allocated at construction; observe and apply allocate nothing.
 #pragma once
 
@@ -55,6 +64,8 @@
 #include <cmath>
 #include <cstdint>
 #include <vector>
+
+#include "cdds/deploy/free_space.hpp"
 
 namespace cdds::deploy {
 
@@ -77,6 +88,11 @@ struct GuardSpec {
   // m/s, the back-up's speed, in (0, v_max] (the chair reverses at most chair.v_reverse);
   // default 0.15
   double backup_speed = 0.15;
+  // Whether commands must keep the footprint in space known to be free (step 7); default false
+  bool seen_only = false;
+  // m, with seen_only: the space within this of the footprint at a run's start taken as free,
+  // in [0, 2]; default 0.6
+  double start_free = 0.6;
 };
 
 // What the guard needs to know of the chair (exported from the config's chair and lidar): its
@@ -138,6 +154,9 @@ class FootprintGuard {
   int points() const { return static_cast<int>(work_x_.size()); }
   // Points remembered, within `memory` of O.
   int remembered() const { return static_cast<int>(map_x_.size()); }
+  // Whether the point (x ahead, y left of O, m, in the current chair frame) is known free
+  // (step 7); always false without seen_only.
+  bool known_free(double x, double y) const;
   // The odometry pose (m, m, rad) in the frame of the run's first observe().
   double odom_x() const { return x_; }
   double odom_y() const { return y_; }
@@ -165,6 +184,16 @@ class FootprintGuard {
   // Step 6: the back-up command (*v, *omega) for this step if one is under way and a steered
   // or straight one keeps the clearance; false (and the back-up over) otherwise.
   bool back_up(double omega_user, double* v, double* omega);
+  // Whether (v, omega) keeps the clearance `need` (m) and, with seen_only, the footprint's
+  // edge behind the LiDAR in known free space (step 7).
+  bool passes(double v, double omega, double need) const;
+  // Whether the footprint's edge along the n poses predict() left in path_ stays in known free
+  // space where it is behind x_limit (m, current chair frame) and more than kKnownSkip outside
+  // the footprint where it stands (step 7).
+  bool path_known_free(int n, double x_limit) const;
+  // Marks a beam's ray as free (step 7): from the LiDAR, along `bearing` (rad, from the
+  // LiDAR's axis), to `range` (m) or kSeenRange, whichever is nearer.
+  void mark_ray(double bearing, double range);
   // The range (m) at which a return clipped to range_min is kept along a beam of this bearing
   // (rad, from the LiDAR): the first point kTooClose outside the footprint, at most range_min.
   double too_close(double bearing) const;
@@ -194,6 +223,8 @@ class FootprintGuard {
   int backup_left_ = 0;  // control periods of the back-up under way still to go
   bool backed_up_ = false;  // the last apply() sent a back-up command
   double driven_ = 0;       // m, net distance driven forward since clear(), at least 0
+  FreeSpace free_;          // known free space, odometry frame (only with seen_only)
+  std::vector<double> outline_x_, outline_y_;  // m, points along the footprint's edge
 };
 
 }  // namespace cdds::deploy

@@ -59,12 +59,15 @@ struct DeployConfig {
   std::optional<double> output_filter_fade_range;  // m, >= 0; default env.output_filter_fade_range
   // {full_range, free_range} (m), {0, 0} = off; default env.arbitration
   std::optional<std::pair<double, double>> arbitration;
-  // `guard: {horizon, margin, memory, backup_after, backup_distance, backup_speed}` (s, m, m, s,
-  // m, m/s; deploy/footprint_guard.hpp); default env.guard
+  // `guard: {horizon, margin, memory, backup_after, backup_distance, backup_speed, seen_only,
+  // start_free}` (s, m, m, s, m, m/s, bool, m; deploy/footprint_guard.hpp); default env.guard
   std::optional<deploy::GuardSpec> guard;
   // {backup_after, backup_distance, backup_speed} (s, m, m/s) set on the guard after `guard`
   // (cdds export --backup); default the guard's own
   std::optional<std::array<double, 3>> backup;
+  // {seen_only, start_free} (bool, m) set on the guard after `guard` (cdds export --seen-only);
+  // default the guard's own
+  std::optional<std::pair<bool, double>> seen_only;
 };
 
 enum class EnvType { kWheelchair, kPendulum };
