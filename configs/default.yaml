@@ -19,7 +19,9 @@
 #   came out jerkier), and last a footprint guard that remembers what left the LiDAR's view and
 #   keeps the footprint 3 cm off it ("Sixth pass": no collisions left in the evaluation;
 #   "Seventh pass": the arbitration's share, chosen on the validation worlds over five seeds,
-#   relies on the guard).
+#   relies on the guard; "Thirteenth pass": the guard also keeps the footprint where the chair
+#   has been or the LiDAR has seen through, so that a turn cannot swing its rear into an unseen
+#   corner).
 seed: 1
 env:
   worlds:
@@ -60,4 +62,5 @@ deploy:
   output_filter_fade_range: 1.0  # m: the filter fades out below this nearest LiDAR range
   arbitration: {full_range: 0.0, free_range: 1.5}   # m: the actor's share 1 -> 0 between them
   guard: {horizon: 0.1, margin: 0.03, memory: 2.0,  # s held before braking, m kept, m remembered
-          backup_after: 0.3, backup_distance: 0.3, backup_speed: 0.25}  # held s, m, m/s back
+          backup_after: 0.3, backup_distance: 0.3, backup_speed: 0.25,  # held s, m, m/s back
+          seen_only: true, start_free: 0.6}  # only where seen or been; m free at the start
