@@ -165,6 +165,27 @@ Hid file_access_plist() {
   return fapl;
 }
 
+// An object creation property list (class H5P_GROUP_CREATE, H5P_DATASET_CREATE or
+// H5P_FILE_CREATE) that stamps no times on the object: without it HDF5 writes each object's
+// creation and modification time, and two writes of the same content differ.
+Hid untimed(hid_t cls) {
+  Hid plist(H5Pcreate(cls), H5Pclose);
+  H5Pset_obj_track_times(plist.get(), 0);
+  return plist;
+}
+
+// Creates the groups on the way to dataset `n` ("a/b/c": a and a/b) that do not exist yet,
+// untimed.
+void make_parents(hid_t file, const std::string& n) {
+  Hid gcpl = untimed(H5P_GROUP_CREATE);
+  for (size_t slash = n.find('/'); slash != std::string::npos; slash = n.find('/', slash + 1)) {
+    const std::string group = n.substr(0, slash);
+    if (H5Lexists(file, group.c_str(), H5P_DEFAULT) > 0) continue;
+    Hid g(H5Gcreate2(file, group.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), H5Gclose);
+  }
+  H5Eclear2(H5E_DEFAULT);
+}
+
 size_t element_count(hid_t space) {
   const hssize_t n = H5Sget_simple_extent_npoints(space);
   return n < 0 ? 0 : static_cast<size_t>(n);
@@ -199,7 +220,8 @@ H5File::~H5File() {
 H5File H5File::create(const std::string& path) {
   silence_hdf5();
   Hid fapl = file_access_plist();
-  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
+  Hid fcpl = untimed(H5P_FILE_CREATE);  // the root group
+  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get());
   if (id < 0) throw RuntimeError(with_detail(path + ": cannot create HDF5 file"));
   return H5File(id, path, true);
 }
@@ -331,8 +353,9 @@ void H5File::write_numeric(const std::string& name, const void* data,
   H5Eclear2(H5E_DEFAULT);
   Hid lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
   H5Pset_create_intermediate_group(lcpl.get(), 1);
+  make_parents(id_, n);
   // Contiguous layout, no fill pass: the one H5Dwrite below is the only write of the data.
-  Hid dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  Hid dcpl = untimed(H5P_DATASET_CREATE);
   H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_NEVER);
   Hid ds(H5Dcreate2(id_, n.c_str(), file_type(k), space.get(), lcpl.get(), dcpl.get(),
                     H5P_DEFAULT),
@@ -437,7 +460,9 @@ void H5File::write_string(const std::string& name, const std::string& value) {
   H5Eclear2(H5E_DEFAULT);
   Hid lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
   H5Pset_create_intermediate_group(lcpl.get(), 1);
-  Hid ds(H5Dcreate2(id_, n.c_str(), type.get(), space.get(), lcpl.get(), H5P_DEFAULT,
+  make_parents(id_, n);
+  Hid dcpl = untimed(H5P_DATASET_CREATE);
+  Hid ds(H5Dcreate2(id_, n.c_str(), type.get(), space.get(), lcpl.get(), dcpl.get(),
                     H5P_DEFAULT),
          H5Dclose);
   if (!ds.ok()) throw RuntimeError(with_detail(path_ + ": " + n + ": cannot create dataset"));

@@ -9,7 +9,9 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <iterator>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cdds/core/rng.hpp"
@@ -105,6 +107,31 @@ TEST_F(H5FileTest, RewritingADatasetReplacesIt) {
   h.set_attribute("", "k", "two");
   EXPECT_EQ(h.read_floats("x"), b);
   EXPECT_EQ(h.attribute("", "k"), "two");
+}
+
+TEST_F(H5FileTest, TheSameContentWrittenLaterIsTheSameBytes) {
+  // HDF5 stamps objects with their creation time unless told not to; the file stamps none, so
+  // an export or checkpoint written again is byte for byte the same, and `cmp` can check it.
+  auto write = [&](const std::string& path) {
+    const std::vector<double> w = {1.5, -2.0, 3.25};
+    const int64_t n = 7;
+    H5File h = H5File::create(path);
+    h.write("meta/v_max", w.data(), {});
+    h.write("actor/layer0/W", w.data(), {3});
+    h.write("actor/layer0/n", &n, {});
+    h.write_string("meta/note", "same");
+    h.set_attribute("", "format", "test");
+  };
+  write(file("a.h5"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // times are in seconds
+  write(file("b.h5"));
+  auto bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string a = bytes(file("a.h5")), b = bytes(file("b.h5"));
+  ASSERT_GT(a.size(), 0u);
+  EXPECT_TRUE(a == b) << a.size() << " and " << b.size() << " bytes";
 }
 
 TEST_F(H5FileTest, MissingDatasetNamesFileAndDataset) {
