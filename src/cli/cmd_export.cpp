@@ -151,7 +151,8 @@ void register_export(CLI::App& app) {
   cmd->add_option("--guard", opt->guard,
                   "HORIZON:MARGIN[:MEMORY] (s, m, m) or off: the footprint guard of the exported "
                   "actor (docs/formats.md, \"Footprint guard\"), instead of the config's "
-                  "deploy.guard (with no back-up unless --backup)");
+                  "deploy.guard (with no back-up unless --backup, and not seen-only unless "
+                  "--seen-only)");
   cmd->add_option("--backup", opt->backup,
                   "AFTER:DISTANCE:SPEED (s, m, m/s) or off: the guard backs the chair up DISTANCE at "
                   "SPEED, steered by the user, once it has stood AFTER seconds while the user "
