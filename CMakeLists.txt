@@ -56,15 +56,6 @@ find_package(yaml-cpp REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(CLI11 REQUIRED)
 
-# The git revision is recorded in exported policies and run directories.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE CDDS_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT CDDS_GIT_REVISION)
-  set(CDDS_GIT_REVISION "unknown")
-endif()
-
 add_subdirectory(src)
 
 if(CDDS_BUILD_TESTS)

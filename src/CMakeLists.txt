@@ -47,7 +47,17 @@ cdds_area(train DEPS cdds_rl cdds_eval cdds_deploy OpenMP::OpenMP_CXX)
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(cdds ${cli_srcs})
 target_link_libraries(cdds PRIVATE cdds_train CLI11::CLI11 OpenMP::OpenMP_CXX)
-target_compile_definitions(cdds PRIVATE CDDS_GIT_REVISION="${CDDS_GIT_REVISION}"
-                                        CDDS_INSTRUCTION_SET="${CDDS_ARCH_FLAG}"
+# The git revision recorded in run directories and exported actors, found at every build
+# (tools/git_revision.cmake): cdds_git_revision.h, rewritten only when it changes.
+set(CDDS_REVISION_HEADER ${PROJECT_BINARY_DIR}/generated/cdds_git_revision.h)
+add_custom_target(cdds_git_revision
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                          -DOUT=${CDDS_REVISION_HEADER}
+                          -P ${PROJECT_SOURCE_DIR}/tools/git_revision.cmake
+                  BYPRODUCTS ${CDDS_REVISION_HEADER}
+                  COMMENT "git revision")
+add_dependencies(cdds cdds_git_revision)
+target_include_directories(cdds PRIVATE ${PROJECT_BINARY_DIR}/generated)
+target_compile_definitions(cdds PRIVATE CDDS_INSTRUCTION_SET="${CDDS_ARCH_FLAG}"
                                         CDDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(cdds PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

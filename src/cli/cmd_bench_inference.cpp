@@ -13,6 +13,7 @@
 #include "cdds/core/error.hpp"
 #include "cdds/core/rng.hpp"
 #include "cdds/deploy/policy.hpp"
+#include "cdds_git_revision.h"
 #include "commands.hpp"
 
 namespace cdds::cli {

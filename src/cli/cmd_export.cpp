@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "cdds/train/export.hpp"
+#include "cdds_git_revision.h"
 #include "commands.hpp"
 
 namespace cdds::cli {

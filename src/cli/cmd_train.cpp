@@ -1,6 +1,7 @@
 // cdds train: a training run from a YAML config (see cdds/train/run.hpp for the run directory).
 #include "cdds/core/error.hpp"
 #include "cdds/train/run.hpp"
+#include "cdds_git_revision.h"
 #include "commands.hpp"
 
 namespace cdds::cli {

@@ -3,6 +3,7 @@
 #include <exception>
 
 #include "cdds/core/error.hpp"
+#include "cdds_git_revision.h"
 #include "commands.hpp"
 
 namespace cdds::cli {
