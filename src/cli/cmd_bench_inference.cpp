@@ -13,7 +13,6 @@
 #include "cdds/core/error.hpp"
 #include "cdds/core/rng.hpp"
 #include "cdds/deploy/policy.hpp"
-#include "cdds_git_revision.h"
 #include "commands.hpp"
 
 namespace cdds::cli {
@@ -60,7 +59,7 @@ deploy::ActorModel random_paper_actor(uint64_t seed) {
     }
   }
   m.meta.config_hash = "random-paper";
-  m.meta.git_revision = CDDS_GIT_REVISION;
+  m.meta.git_revision = git_revision();
   return m;
 }
 

@@ -8,7 +8,6 @@
 #include <utility>
 
 #include "cdds/train/export.hpp"
-#include "cdds_git_revision.h"
 #include "commands.hpp"
 
 namespace cdds::cli {
@@ -185,7 +184,7 @@ void register_export(CLI::App& app) {
       std::printf("wrote %s (the actor of %s)\n", opt->out.c_str(), opt->actor.c_str());
       return;
     }
-    train::export_run(opt->run, opt->out, opt->which, CDDS_GIT_REVISION, o, opt->last);
+    train::export_run(opt->run, opt->out, opt->which, git_revision(), o, opt->last);
     if (opt->which == "average")
       std::printf("wrote %s (the mean of the last %d snapshots of %s)\n", opt->out.c_str(),
                   opt->last, opt->run.c_str());

@@ -1,7 +1,6 @@
 // cdds train: a training run from a YAML config (see cdds/train/run.hpp for the run directory).
 #include "cdds/core/error.hpp"
 #include "cdds/train/run.hpp"
-#include "cdds_git_revision.h"
 #include "commands.hpp"
 
 namespace cdds::cli {
@@ -23,8 +22,8 @@ void register_train(CLI::App& app) {
                   "Stop as if interrupted once this many episodes are done (checkpoint, exit 130)");
   cmd->callback([opt, cmd] {
     opt->has_seed = cmd->count("--seed") > 0;
-    opt->git_revision = CDDS_GIT_REVISION;
-    opt->instruction_set = CDDS_INSTRUCTION_SET;
+    opt->git_revision = git_revision();
+    opt->instruction_set = instruction_set();
     g_exit_code = train::run_training(*opt);
   });
 }

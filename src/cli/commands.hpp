@@ -13,6 +13,11 @@ namespace cdds::cli {
 
 extern int g_exit_code;
 
+// The commit the build was made from (12 hex digits, "-dirty" when tracked files differed, or
+// "unknown"; tools/git_revision.cmake) and its -march flag ("" for none); build_info.cpp.
+const char* git_revision();
+const char* instruction_set();
+
 void register_scan(CLI::App& app);         // cmd_scan.cpp
 void register_eval(CLI::App& app);         // cmd_eval.cpp
 void register_train(CLI::App& app);        // cmd_train.cpp

@@ -3,7 +3,6 @@
 #include <exception>
 
 #include "cdds/core/error.hpp"
-#include "cdds_git_revision.h"
 #include "commands.hpp"
 
 namespace cdds::cli {
@@ -13,9 +12,10 @@ int g_exit_code = 0;
 int main(int argc, char** argv) {
   CLI::App app{"cdds: a TD3 assisted-driving system for electric wheelchairs"};
   app.require_subcommand(1);
-  const char* march = CDDS_INSTRUCTION_SET[0] ? CDDS_INSTRUCTION_SET : "no -march flag";
+  const char* set = cdds::cli::instruction_set();
+  const char* march = set[0] ? set : "no -march flag";
   app.set_version_flag("--version",
-                       std::string("cdds ") + CDDS_GIT_REVISION + ", built with " + march);
+                       std::string("cdds ") + cdds::cli::git_revision() + ", built with " + march);
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks: environment, TD3, inference speed");
   bench->require_subcommand(1);
   cdds::cli::register_scan(app);
