@@ -33,7 +33,7 @@ constexpr double kAtRest = 0.02;
 constexpr double kFreeCell = 0.04;
 constexpr int kFreeSide = 128;
 constexpr double kSeenRange = 2.0;
-constexpr double kKnownSkip = 0.02;
+constexpr double kKnownSkip = 0.01;
 
 // Moves the pose (x, y, theta) along the arc of constant (v, omega) for dt seconds.
 void integrate(double v, double omega, double dt, double* x, double* y, double* theta) {

@@ -478,7 +478,7 @@ TEST(FootprintGuard, SeenOnlyTurnsTheFootprintOnlyWhereItHasBeenOrHasSeen) {
   // A wall 1 m ahead, so that there is a point within reach. At the start, a turn on the spot
   // swings the rear corners beside and behind the footprint, where the LiDAR has not looked:
   // with seen_only and nothing taken as free there the guard turns no faster than keeps them
-  // within 2 cm of where they are; with start_free
+  // within 1 cm of where they are; with start_free
   // 0.6 m, or without seen_only, the turn passes. After driving its length and more past open
   // space, the same turn passes: beside the chair was ahead of the LiDAR on the way.
   const std::vector<Segment> world = wall_ahead(1.0 - 0.55);
@@ -494,7 +494,7 @@ TEST(FootprintGuard, SeenOnlyTurnsTheFootprintOnlyWhereItHasBeenOrHasSeen) {
     g.apply(&v, &w);
     return std::make_pair(v, w);
   };
-  const auto held = turn_at_start(true, 0.0);  // a slow turn at most: within 2 cm of the footprint
+  const auto held = turn_at_start(true, 0.0);  // a slow turn at most: within 1 cm of the footprint
   EXPECT_EQ(held.first, 0.0);
   EXPECT_LE(held.second, 0.2 + 1e-12);
   EXPECT_EQ(turn_at_start(true, 0.6), std::make_pair(0.0, 1.0));
