@@ -223,14 +223,14 @@ void FootprintGuard::observe(const float* ranges, double v_chair, double omega_c
     if (best < 0) {
       // Nothing within range_max: free along the group's middle, unless a beam did not read.
       if (spec_.seen_only && !unread)
-        mark_ray(-ctx_.fov / 2 + (first + last) / 2.0 * ctx_.fov / ctx_.beams, kSeenRange);
+        mark_ray(c, s, -ctx_.fov / 2 + (first + last) / 2.0 * ctx_.fov / ctx_.beams, kSeenRange);
       has_last = false;
       continue;
     }
     const double a = -ctx_.fov / 2 + (best + 0.5) * ctx_.fov / ctx_.beams;
     // (The scan is float: its clipped ranges may sit a rounding above the double range_min.)
     const double range = ranges[best] > ctx_.range_min + 1e-6 ? ranges[best] : too_close(a);
-    if (spec_.seen_only) mark_ray(a, range);
+    if (spec_.seen_only) mark_ray(c, s, a, range);
     const double px = chair_.lidar_x + range * std::cos(a);
     const double py = chair_.lidar_y + range * std::sin(a);
     const double gap = std::hypot(px - last_x, py - last_y);
@@ -282,8 +282,7 @@ void FootprintGuard::observe(const float* ranges, double v_chair, double omega_c
   }
 }
 
-void FootprintGuard::mark_ray(double bearing, double range) {
-  const double c = std::cos(theta_), s = std::sin(theta_);
+void FootprintGuard::mark_ray(double c, double s, double bearing, double range) {
   const double r = std::min(range, kSeenRange);
   const double ex = chair_.lidar_x + r * std::cos(bearing);
   const double ey = chair_.lidar_y + r * std::sin(bearing);
@@ -360,8 +359,11 @@ int FootprintGuard::predict(double v, double omega) const {
 
 double FootprintGuard::predicted_clearance(double v, double omega, double floor) const {
   if (work_x_.empty()) return std::numeric_limits<double>::infinity();
-  const int n = predict(v, omega);
-  if (n == 0) return std::numeric_limits<double>::infinity();
+  return clearance_along(predict(v, omega), floor);
+}
+
+double FootprintGuard::clearance_along(int n, double floor) const {
+  if (work_x_.empty() || n == 0) return std::numeric_limits<double>::infinity();
   // With a floor, only points that can come within it of a footprint on the path matter: those
   // within half diagonal + floor of the path's bounding box.
   double lo_x = 0, hi_x = 0, lo_y = 0, hi_y = 0;
@@ -420,8 +422,7 @@ bool FootprintGuard::back_up(double omega_user, double* v, double* omega) {
   const double need = needed_clearance();
   const double steer = std::min(std::max(omega_user, -ctx_.omega_max), ctx_.omega_max);
   for (double w : {steer, 0.0}) {
-    if (predicted_clearance(-spec_.backup_speed, w, need) >= need &&
-        (!spec_.seen_only || path_known_free(predict(-spec_.backup_speed, w), kInf))) {
+    if (passes(-spec_.backup_speed, w, need, kInf)) {  // reversing: the whole edge is checked
       *v = -spec_.backup_speed;
       *omega = w;
       --backup_left_;
@@ -439,16 +440,17 @@ double FootprintGuard::needed_clearance() const {
   return std::min(spec_.margin, std::max(now / 2, std::min(now, kFloor)));
 }
 
-bool FootprintGuard::passes(double v, double omega, double need) const {
-  if (predicted_clearance(v, omega, need) < need) return false;
-  // Ahead of the LiDAR is this scan's view: what is there and not a point is free.
-  return !spec_.seen_only || path_known_free(predict(v, omega), chair_.lidar_x);
+bool FootprintGuard::passes(double v, double omega, double need, double x_limit) const {
+  const int n = predict(v, omega);
+  if (clearance_along(n, need) < need) return false;
+  return !spec_.seen_only || path_known_free(n, x_limit);
 }
 
 bool FootprintGuard::choose(double* v, double* omega) const {
   if (!enabled() || work_x_.empty()) return false;
   const double need = needed_clearance();
-  if (passes(*v, *omega, need)) return false;
+  // Ahead of the LiDAR is this scan's view: what is there and not a point is free.
+  if (passes(*v, *omega, need, chair_.lidar_x)) return false;
 
   constexpr std::array<double, 5> kScales = {1.0, 0.75, 0.5, 0.25, 0.0};
   constexpr int kTurns = 11;
@@ -475,7 +477,7 @@ bool FootprintGuard::choose(double* v, double* omega) const {
             });
   const Candidate* chosen = nullptr;
   for (size_t i = 0; i < n && chosen == nullptr; ++i) {
-    if (passes(candidates[i].v, candidates[i].omega, need))
+    if (passes(candidates[i].v, candidates[i].omega, need, chair_.lidar_x))
       chosen = &candidates[i];
   }
   if (chosen == nullptr) {  // none keeps the clearance: the emergency stop

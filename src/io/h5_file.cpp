@@ -351,13 +351,11 @@ void H5File::write_numeric(const std::string& name, const void* data,
   if (!space.ok()) throw RuntimeError(with_detail(path_ + ": " + n + ": bad shape"));
   if (H5Lexists(id_, n.c_str(), H5P_DEFAULT) > 0) H5Ldelete(id_, n.c_str(), H5P_DEFAULT);
   H5Eclear2(H5E_DEFAULT);
-  Hid lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
-  H5Pset_create_intermediate_group(lcpl.get(), 1);
   make_parents(id_, n);
   // Contiguous layout, no fill pass: the one H5Dwrite below is the only write of the data.
   Hid dcpl = untimed(H5P_DATASET_CREATE);
   H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_NEVER);
-  Hid ds(H5Dcreate2(id_, n.c_str(), file_type(k), space.get(), lcpl.get(), dcpl.get(),
+  Hid ds(H5Dcreate2(id_, n.c_str(), file_type(k), space.get(), H5P_DEFAULT, dcpl.get(),
                     H5P_DEFAULT),
          H5Dclose);
   if (!ds.ok()) throw RuntimeError(with_detail(path_ + ": " + n + ": cannot create dataset"));
@@ -458,11 +456,9 @@ void H5File::write_string(const std::string& name, const std::string& value) {
   Hid space(H5Screate(H5S_SCALAR), H5Sclose);
   if (H5Lexists(id_, n.c_str(), H5P_DEFAULT) > 0) H5Ldelete(id_, n.c_str(), H5P_DEFAULT);
   H5Eclear2(H5E_DEFAULT);
-  Hid lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
-  H5Pset_create_intermediate_group(lcpl.get(), 1);
   make_parents(id_, n);
   Hid dcpl = untimed(H5P_DATASET_CREATE);
-  Hid ds(H5Dcreate2(id_, n.c_str(), type.get(), space.get(), lcpl.get(), dcpl.get(),
+  Hid ds(H5Dcreate2(id_, n.c_str(), type.get(), space.get(), H5P_DEFAULT, dcpl.get(),
                     H5P_DEFAULT),
          H5Dclose);
   if (!ds.ok()) throw RuntimeError(with_detail(path_ + ": " + n + ": cannot create dataset"));

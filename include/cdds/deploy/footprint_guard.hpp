@@ -185,15 +185,18 @@ class FootprintGuard {
   // or straight one keeps the clearance; false (and the back-up over) otherwise.
   bool back_up(double omega_user, double* v, double* omega);
   // Whether (v, omega) keeps the clearance `need` (m) and, with seen_only, the footprint's
-  // edge behind the LiDAR in known free space (step 7).
-  bool passes(double v, double omega, double need) const;
+  // edge behind x_limit (m, current chair frame) in known free space (step 7); one prediction.
+  bool passes(double v, double omega, double need, double x_limit) const;
+  // predicted_clearance() along the n poses predict() left in path_.
+  double clearance_along(int n, double floor) const;
   // Whether the footprint's edge along the n poses predict() left in path_ stays in known free
   // space where it is behind x_limit (m, current chair frame) and more than kKnownSkip outside
   // the footprint where it stands (step 7).
   bool path_known_free(int n, double x_limit) const;
   // Marks a beam's ray as free (step 7): from the LiDAR, along `bearing` (rad, from the
-  // LiDAR's axis), to `range` (m) or kSeenRange, whichever is nearer.
-  void mark_ray(double bearing, double range);
+  // LiDAR's axis), to `range` (m) or kSeenRange, whichever is nearer; (c, s) are the cosine
+  // and sine of the odometry heading.
+  void mark_ray(double c, double s, double bearing, double range);
   // The range (m) at which a return clipped to range_min is kept along a beam of this bearing
   // (rad, from the LiDAR): the first point kTooClose outside the footprint, at most range_min.
   double too_close(double bearing) const;

@@ -38,8 +38,6 @@ class FreeSpace {
   // Whether (x, y) (m) is known free: its cell and the 8 around it are marked.
   bool known_free(double x, double y) const;
 
-  double cell() const { return cell_; }
-
  private:
   int64_t index(double u) const;
   size_t slot(int64_t i, int64_t j) const;
