@@ -6,6 +6,15 @@
 
 namespace cdds::eval {
 
+std::string outcome_name(Outcome o) {
+  switch (o) {
+    case Outcome::kGoal: return "goal";
+    case Outcome::kCollision: return "collision";
+    case Outcome::kTimeout: return "timeout";
+  }
+  return "?";
+}
+
 MeanStd jerkiness(const std::vector<double>& left, const std::vector<double>& right,
                   const std::vector<double>& t) {
   MeanStd out;

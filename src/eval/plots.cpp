@@ -12,6 +12,15 @@ namespace {
 
 constexpr double kLegendHeight = 28;  // px above a map for the legend
 
+void draw_rects(Svg& svg, const PlotFrame& f, const std::vector<sim::Rect>& rects,
+                const std::string& style) {
+  for (const sim::Rect& r : rects) {
+    SvgPoints pts;
+    for (const sim::Vec2& c : r.corners()) pts.push_back({f.px(c.x), f.py(c.y)});
+    svg.polygon(pts, style);
+  }
+}
+
 void draw_world(Svg& svg, const PlotFrame& f, const sim::WorldSpec& w) {
   svg.rect(f.px(0), f.py(w.height), f.px(w.width) - f.px(0), f.py(0) - f.py(w.height),
            R"(fill="#ffffff" stroke="none")");
@@ -24,11 +33,7 @@ void draw_world(Svg& svg, const PlotFrame& f, const sim::WorldSpec& w) {
              R"(fill="#c7e9c0" stroke="#41ab5d" stroke-width="1")");
   }
   for (const auto* rects : {&w.obstacles, &w.narrowest_door_pieces})  // random doors at narrowest
-    for (const sim::Rect& r : *rects) {
-      SvgPoints pts;
-      for (const sim::Vec2& c : r.corners()) pts.push_back({f.px(c.x), f.py(c.y)});
-      svg.polygon(pts, R"(fill="#555555" stroke="none")");
-    }
+    draw_rects(svg, f, *rects, R"(fill="#555555" stroke="none")");
   SvgPoints route;
   for (const sim::Vec2& p : w.route) route.push_back({f.px(p.x), f.py(p.y)});
   svg.polyline(route, R"(fill="none" stroke="#999999" stroke-width="1.5" stroke-dasharray="6,4")");
@@ -49,11 +54,13 @@ void draw_world(Svg& svg, const PlotFrame& f, const sim::WorldSpec& w) {
     svg.text(f.px(gx) - 4, f.py(gy) + 4, "B", R"(font-weight="bold")");
 }
 
-}  // namespace
+// A map of the scenario's world, with room for the legend above it.
+struct MapPlot {
+  Svg svg;
+  PlotFrame frame;
+};
 
-std::string trajectories_svg(const std::vector<Scenario>& scenarios, size_t index,
-                             const EvalOptions& options, const std::vector<JobResult>& results) {
-  const sim::WorldSpec& w = *scenarios[index].world;
+MapPlot map_plot(const sim::WorldSpec& w) {
   const double margin = 0.3;  // m around the arena
   const double max_px = 720;
   const double scale = max_px / std::max(w.width + 2 * margin, w.height + 2 * margin);
@@ -62,37 +69,108 @@ std::string trajectories_svg(const std::vector<Scenario>& scenarios, size_t inde
   svg.rect(0, 0, svg.width(), svg.height(), R"(fill="#eeeeee")");
   const PlotFrame f(-margin, w.width + margin, -margin, w.height + margin, 0, kLegendHeight,
                     svg.width(), map_h, true);
-  draw_world(svg, f, w);
+  return {std::move(svg), f};
+}
 
-  std::vector<int> collisions(options.controllers.size(), 0), runs(options.controllers.size(), 0);
-  for (const JobResult& r : results) {
-    if (r.job.scenario != index || r.job.sweep) continue;
-    const std::string colour = series_colour(options.controllers[r.job.controller],
-                                             r.job.controller);
-    SvgPoints path;
-    for (const StepRecord& s : r.record.steps) path.push_back({f.px(s.x), f.py(s.y)});
-    svg.polyline(path, "fill=\"none\" stroke=\"" + colour +
-                           "\" stroke-width=\"1.5\" stroke-opacity=\"0.7\"");
-    ++runs[r.job.controller];
-    if (r.record.outcome == Outcome::kCollision) {
-      ++collisions[r.job.controller];
-      svg.cross(f.px(r.record.collision_x), f.py(r.record.collision_y), 5,
-                R"(stroke="#d62728" stroke-width="2.5")");
-    }
-  }
+void draw_run(Svg& svg, const PlotFrame& f, const JobResult& r, const std::string& colour) {
+  SvgPoints path;
+  for (const StepRecord& s : r.record.steps) path.push_back({f.px(s.x), f.py(s.y)});
+  svg.polyline(path, "fill=\"none\" stroke=\"" + colour +
+                         "\" stroke-width=\"1.5\" stroke-opacity=\"0.7\"");
+  if (r.record.outcome == Outcome::kCollision)
+    svg.cross(f.px(r.record.collision_x), f.py(r.record.collision_y), 5,
+              R"(stroke="#d62728" stroke-width="2.5")");
+}
+
+// The legend: a line per controller with its label, then the collision cross; returns the x
+// after it.
+double draw_legend(Svg& svg, const EvalOptions& options, const std::vector<std::string>& labels) {
   double x = 8;
   for (size_t c = 0; c < options.controllers.size(); ++c) {
-    const std::string& name = options.controllers[c];
     svg.line(x, 14, x + 20, 14,
-             "stroke=\"" + series_colour(name, c) + "\" stroke-width=\"3\"");
-    const std::string label = name + " (" + std::to_string(collisions[c]) + "/" +
-                              std::to_string(runs[c]) + " collided)";
-    svg.text(x + 25, 18, label, "");
-    x += 40 + 7.0 * label.size();
+             "stroke=\"" + series_colour(options.controllers[c], c) + "\" stroke-width=\"3\"");
+    svg.text(x + 25, 18, labels[c], "");
+    x += 40 + 7.0 * labels[c].size();
   }
   svg.cross(x + 5, 14, 5, R"(stroke="#d62728" stroke-width="2.5")");
   svg.text(x + 15, 18, "collision", "");
-  return svg.str();
+  return x + 80;
+}
+
+bool nominal_run_of(const JobResult& r, size_t scenario) {
+  return r.job.scenario == scenario && !r.job.sweep;
+}
+
+}  // namespace
+
+std::string trajectories_svg(const std::vector<Scenario>& scenarios, size_t index,
+                             const EvalOptions& options, const std::vector<JobResult>& results) {
+  const sim::WorldSpec& w = *scenarios[index].world;
+  MapPlot m = map_plot(w);
+  draw_world(m.svg, m.frame, w);
+  // Random boxes differ between runs (never between controllers): each run's are drawn faintly,
+  // so that the shade shows where boxes stood in how many runs.
+  const bool random = w.random_boxes.count_max > 0;
+  if (random) {
+    const double opacity = std::clamp(1.5 / options.runs, 0.04, 0.5);
+    const std::string style = "fill=\"#555555\" fill-opacity=\"" + svg_num(opacity, 3) +
+                              "\" stroke=\"none\"";
+    for (const JobResult& r : results)
+      if (nominal_run_of(r, index) && r.job.controller == 0)
+        draw_rects(m.svg, m.frame, r.record.random_boxes, style);
+  }
+
+  std::vector<int> collisions(options.controllers.size(), 0), runs(options.controllers.size(), 0);
+  for (const JobResult& r : results) {
+    if (!nominal_run_of(r, index)) continue;
+    draw_run(m.svg, m.frame, r, series_colour(options.controllers[r.job.controller],
+                                              r.job.controller));
+    ++runs[r.job.controller];
+    if (r.record.outcome == Outcome::kCollision) ++collisions[r.job.controller];
+  }
+  std::vector<std::string> labels;
+  for (size_t c = 0; c < options.controllers.size(); ++c)
+    labels.push_back(options.controllers[c] + " (" + std::to_string(collisions[c]) + "/" +
+                     std::to_string(runs[c]) + " collided)");
+  const double x = draw_legend(m.svg, options, labels);
+  const std::string note = "grey: boxes, drawn anew in every run";
+  if (random && x + 7.0 * note.size() <= m.svg.width()) m.svg.text(x, 18, note, "");
+  return m.svg.str();
+}
+
+std::vector<int> pictured_runs(const std::vector<Scenario>& scenarios, size_t index,
+                               const EvalOptions& options, const std::vector<JobResult>& results) {
+  std::vector<int> out;
+  if (scenarios[index].world->random_boxes.count_max == 0) return out;
+  std::vector<bool> collided(static_cast<size_t>(options.runs), false);
+  for (const JobResult& r : results)
+    if (nominal_run_of(r, index) && r.record.outcome == Outcome::kCollision)
+      collided[static_cast<size_t>(r.job.run)] = true;
+  for (int k = 0; k < options.runs && out.size() < kMaxRunPictures; ++k)
+    if (collided[static_cast<size_t>(k)]) out.push_back(k);
+  return out;
+}
+
+std::string run_svg(const std::vector<Scenario>& scenarios, size_t index, int run,
+                    const EvalOptions& options, const std::vector<JobResult>& results) {
+  const sim::WorldSpec& w = *scenarios[index].world;
+  MapPlot m = map_plot(w);
+  draw_world(m.svg, m.frame, w);
+  std::vector<std::string> labels(options.controllers.size());
+  bool boxes_drawn = false;
+  for (const JobResult& r : results) {
+    if (!nominal_run_of(r, index) || r.job.run != run) continue;
+    if (!boxes_drawn)
+      draw_rects(m.svg, m.frame, r.record.random_boxes, R"(fill="#555555" stroke="none")");
+    boxes_drawn = true;
+    draw_run(m.svg, m.frame, r, series_colour(options.controllers[r.job.controller],
+                                              r.job.controller));
+    labels[r.job.controller] = options.controllers[r.job.controller] + " (" +
+                               outcome_name(r.record.outcome) + ")";
+  }
+  const double x = draw_legend(m.svg, options, labels);
+  m.svg.text(x, 18, "run " + std::to_string(run), R"(font-weight="bold")");
+  return m.svg.str();
 }
 
 std::string doors_svg(const std::vector<Scenario>& scenarios, const EvalOptions& options,

@@ -129,15 +129,6 @@ std::string css() {
 
 }  // namespace
 
-std::string outcome_name(Outcome o) {
-  switch (o) {
-    case Outcome::kGoal: return "goal";
-    case Outcome::kCollision: return "collision";
-    case Outcome::kTimeout: return "timeout";
-  }
-  return "?";
-}
-
 std::string table_markdown(const std::vector<Scenario>& scenarios, const EvalOptions& options,
                            const std::vector<Summary>& summaries) {
   std::string md = "| Test | Metric |";
@@ -212,8 +203,20 @@ std::vector<std::string> write_outputs(const std::string& dir,
   for (size_t s = 0; s < scenarios.size(); ++s) {
     const std::string svg = trajectories_svg(scenarios, s, options, results);
     io::write_text_atomic(path("trajectories/" + scenarios[s].name + ".svg"), svg);
+    std::string links;
+    for (const int k : pictured_runs(scenarios, s, options, results)) {
+      const std::string name = scenarios[s].name + ".run" + std::to_string(k) + ".svg";
+      io::write_text_atomic(path("trajectories/" + name), run_svg(scenarios, s, k, options, results));
+      links += std::string(links.empty() ? "" : ", ") + "<a href=\"trajectories/" +
+               xml_escape(name) + "\">run " + std::to_string(k) + "</a>";
+    }
     html += "<figure><figcaption>" + xml_escape(scenarios[s].name) + " (" +
-            xml_escape(scenarios[s].file) + ")</figcaption>" + svg + "</figure>\n";
+            xml_escape(scenarios[s].file) + ")" +
+            (scenarios[s].world->random_boxes.count_max > 0
+                 ? ". Boxes are drawn anew in every run, shaded by how many runs had one there"
+                 : "") +
+            (links.empty() ? "" : ". Runs with a collision, each with its boxes: " + links) +
+            "</figcaption>" + svg + "</figure>\n";
   }
   html += "</body></html>\n";
   io::write_text_atomic(path("report.html"), html);

@@ -46,6 +46,7 @@ RunRecord run_episode(sim::Simulation& sim, control::Controller& controller, Dri
 
   RunRecord rec;
   rec.dt = sim.chair().control_period;
+  rec.random_boxes = sim.random_boxes();
   const control::LidarGeometry geometry = geometry_of(sim.lidar());
   const sim::GoalSpec& goal = sim.world().goal;
   const long max_steps = static_cast<long>(std::ceil(time_limit / rec.dt - 1e-9));

@@ -120,6 +120,29 @@ TEST(Runner, DoorSweepRunsEveryWidthAndKeepsStepsOfNominalRunsOnly) {
   EXPECT_DOUBLE_EQ(world_with_door_width(sc[0], 0.9)->doors[0].width, 0.9);
 }
 
+TEST(Runner, RandomBoxesAreRecordedPerRunTheSameForEveryController) {
+  const std::vector<Scenario> sc{load_scenario(kData + "boxes_ahead.yaml", {})};
+  const auto results = run_evaluation(sc, options({"brs", "vfh"}, 3), factory());
+  ASSERT_EQ(results.size(), 6u);  // controller-major: brs runs 0-2, then vfh runs 0-2
+  for (int run = 0; run < 3; ++run) {
+    const auto& brs = results[static_cast<size_t>(run)].record.random_boxes;
+    const auto& vfh = results[static_cast<size_t>(3 + run)].record.random_boxes;
+    ASSERT_GE(brs.size(), 2u) << "run " << run;
+    ASSERT_LE(brs.size(), 3u);
+    ASSERT_EQ(brs.size(), vfh.size());
+    for (size_t i = 0; i < brs.size(); ++i) {
+      EXPECT_EQ(brs[i].center.x, vfh[i].center.x);
+      EXPECT_EQ(brs[i].angle, vfh[i].angle);
+      EXPECT_GE(brs[i].center.x, 2.5);  // inside the region of the world file
+      EXPECT_LE(brs[i].center.x, 6.5);
+    }
+  }
+  EXPECT_NE(results[0].record.random_boxes[0].center.x, results[1].record.random_boxes[0].center.x);
+  // A world without random boxes records none.
+  const std::vector<Scenario> fixed{load_scenario(kData + "wall_ahead.yaml", {})};
+  EXPECT_TRUE(run_evaluation(fixed, options({"brs"}, 1), factory())[0].record.random_boxes.empty());
+}
+
 TEST(Scenario, EvalSectionIsReadAndSkippedByTheWorldParser) {
   const Scenario s = load_scenario(kData + "wall_ahead.yaml", {"eval.driver.cruise_speed=0.4"});
   EXPECT_EQ(s.name, "wall_ahead");

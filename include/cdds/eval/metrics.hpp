@@ -16,7 +16,10 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
 #include <vector>
+
+#include "cdds/sim/geometry.hpp"
 
 namespace cdds::eval {
 
@@ -43,6 +46,9 @@ enum class Outcome {
   kTimeout,    // neither, when the time limit ran out
 };
 
+// "goal", "collision" or "timeout", as written in results.csv.
+std::string outcome_name(Outcome o);
+
 struct RunRecord {
   std::vector<StepRecord> steps;
   double dt = 0.1;            // control period (s)
@@ -50,6 +56,7 @@ struct RunRecord {
   double end_time = 0;        // simulated time at the end of the run (s)
   double collision_x = 0;     // where the chair was when it collided (m); valid for kCollision
   double collision_y = 0;
+  std::vector<sim::Rect> random_boxes;  // the run's random boxes, as placed at its reset (m)
 };
 
 struct MeanStd {

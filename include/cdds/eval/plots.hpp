@@ -11,9 +11,22 @@
 namespace cdds::eval {
 
 // The scenario's world (obstacles, goal, route, start) and the path of every nominal run of
-// scenario `index`, one colour per controller, collisions marked with a red cross.
+// scenario `index`, one colour per controller, collisions marked with a red cross. A world with
+// random boxes has every run's boxes drawn faintly.
 std::string trajectories_svg(const std::vector<Scenario>& scenarios, size_t index,
                              const EvalOptions& options, const std::vector<JobResult>& results);
+
+// Runs of a world with random boxes get a picture of their own (run_svg), since the scenario's
+// picture cannot show which boxes a path met: the runs of scenario `index` in which some
+// controller collided, in order, at most kMaxRunPictures of them. Empty for other worlds.
+constexpr size_t kMaxRunPictures = 20;
+std::vector<int> pictured_runs(const std::vector<Scenario>& scenarios, size_t index,
+                               const EvalOptions& options, const std::vector<JobResult>& results);
+
+// Nominal run `run` of scenario `index`: the world with that run's random boxes and every
+// controller's path in it, the legend naming each controller's outcome.
+std::string run_svg(const std::vector<Scenario>& scenarios, size_t index, int run,
+                    const EvalOptions& options, const std::vector<JobResult>& results);
 
 // One panel per swept scenario: success rate (%) against door width (m), a line per controller.
 // Empty if `points` is empty.

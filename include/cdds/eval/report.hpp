@@ -29,6 +29,4 @@ std::vector<std::string> write_outputs(const std::string& dir,
                                        const std::vector<JobResult>& results,
                                        const std::string& command);
 
-std::string outcome_name(Outcome o);
-
 }  // namespace cdds::eval
