@@ -29,11 +29,13 @@ constexpr double kForwardShare = 0.05;
 constexpr double kAtRest = 0.02;
 // Known free space (step 7): its cells (m) and window (cells a side, 5.12 m), how far from the
 // LiDAR a beam marks it (m), and how far around the footprint where it stands a command may
-// take the footprint's edge without it (m).
+// take the footprint's edge without it (m): a rounding tolerance, no more, since where the
+// footprint stands is marked at every observe and any tolerance can be taken again at every
+// step (1 cm let a slow turn creep the rear into an unseen face 1 mm away).
 constexpr double kFreeCell = 0.04;
 constexpr int kFreeSide = 128;
 constexpr double kSeenRange = 2.0;
-constexpr double kKnownSkip = 0.01;
+constexpr double kKnownSkip = 0.001;
 
 // Moves the pose (x, y, theta) along the arc of constant (v, omega) for dt seconds.
 void integrate(double v, double omega, double dt, double* x, double* y, double* theta) {

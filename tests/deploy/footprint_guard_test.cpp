@@ -478,7 +478,7 @@ TEST(FootprintGuard, SeenOnlyTurnsTheFootprintOnlyWhereItHasBeenOrHasSeen) {
   // A wall 1 m ahead, so that there is a point within reach. At the start, a turn on the spot
   // swings the rear corners beside and behind the footprint, where the LiDAR has not looked:
   // with seen_only and nothing taken as free there the guard turns no faster than keeps them
-  // within 1 cm of where they are; with start_free
+  // within 1 mm of where they are; with start_free
   // 0.6 m, or without seen_only, the turn passes. After driving its length and more past open
   // space, the same turn passes: beside the chair was ahead of the LiDAR on the way.
   const std::vector<Segment> world = wall_ahead(1.0 - 0.55);
@@ -494,7 +494,7 @@ TEST(FootprintGuard, SeenOnlyTurnsTheFootprintOnlyWhereItHasBeenOrHasSeen) {
     g.apply(&v, &w);
     return std::make_pair(v, w);
   };
-  const auto held = turn_at_start(true, 0.0);  // a slow turn at most: within 1 cm of the footprint
+  const auto held = turn_at_start(true, 0.0);  // a slow turn at most: within 1 mm of the footprint
   EXPECT_EQ(held.first, 0.0);
   EXPECT_LE(held.second, 0.2 + 1e-12);
   EXPECT_EQ(turn_at_start(true, 0.6), std::make_pair(0.0, 1.0));
@@ -515,4 +515,30 @@ TEST(FootprintGuard, SeenOnlyTurnsTheFootprintOnlyWhereItHasBeenOrHasSeen) {
   double v = 0, w = 1.0;
   EXPECT_FALSE(g.apply(&v, &w));
   EXPECT_EQ(w, 1.0);
+}
+
+TEST(FootprintGuard, SeenOnlyDoesNotCreepIntoUnseenSpaceByTurnsTooSmallToCount) {
+  // Nothing beside or behind the footprint is known free (start_free 0), and the user asks
+  // for a slow turn on the spot, step after step. Where the footprint stands becomes known free
+  // at every observe, so a tolerance around it lets the rear creep outward by that much every
+  // step: with 1 cm it had turned 0.19 rad after 40 steps, into a box face 1 mm beside the rear
+  // that no beam had seen (worlds/stress/box_field, docs/training.md "Fourteenth pass").
+  const std::vector<Segment> world = wall_ahead(1.0 - 0.55);
+  GuardSpec spec;
+  spec.horizon = 0.1;
+  spec.margin = 0.03;
+  spec.seen_only = true;
+  spec.start_free = 0;
+  FootprintGuard g(spec, ChairModel{}, GuardContext{});
+  double w_measured = 0;
+  for (int k = 0; k < 40; ++k) {
+    g.observe(scan_of(world, g.odom_x(), g.odom_y(), g.odom_theta()).data(), 0, w_measured);
+    double v = 0, w = 0.05;
+    g.apply(&v, &w);
+    w_measured = w;
+  }
+  EXPECT_LT(std::abs(g.odom_theta()), 0.005);
+  // A straight command still passes: the sides slide along themselves.
+  double v = 0.3, w = 0;
+  EXPECT_FALSE(g.apply(&v, &w));
 }

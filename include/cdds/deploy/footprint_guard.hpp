@@ -54,7 +54,7 @@
 //     has been since clear(), where a beam has gone through within 2 m of the LiDAR, and, at a
 //     run's start, the `start_free` metres around the footprint (the chair starts where it
 //     can move). A command passes only if, along its prediction, the footprint's edge stays in
-//     that space wherever it is behind the LiDAR and more than 1 cm outside where the
+//     that space wherever it is behind the LiDAR and more than 1 mm outside where the
 //     footprint stands: a turn that swings the rear or a side into an unseen corner does not
 //     pass. Each back-up step is checked the same way, along the whole edge.
 // Everything is allocated at construction; observe and apply allocate nothing.
