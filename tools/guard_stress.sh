@@ -5,8 +5,8 @@
 # contact (arbitration 0:1.5, the default's since the seventh pass); `cdds export --actor` makes
 # the variants. On the evaluation suite, the validation suite and the stress suite (worlds/stress:
 # boxes and starts drawn anew for every run, none of them seen before), with the footprint guard
-# of the actor (give actors exported with a guard). docs/training.md, "Seventh pass", has the results for the
-# shipped policy and two more seeds.
+# of the actor (give actors exported with a guard). docs/training.md, "Seventh pass", has the
+# results for the shipped policy and two more seeds, "Fourteenth pass" those of worlds/stress.
 #
 # Usage: tools/guard_stress.sh OUT ACTOR.h5 [ACTOR.h5 ...] [--runs N] [--val-runs N]
 #                              [--stress-runs N] [--seed S] [--cdds PATH]

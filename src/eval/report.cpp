@@ -206,7 +206,8 @@ std::vector<std::string> write_outputs(const std::string& dir,
     std::string links;
     for (const int k : pictured_runs(scenarios, s, options, results)) {
       const std::string name = scenarios[s].name + ".run" + std::to_string(k) + ".svg";
-      io::write_text_atomic(path("trajectories/" + name), run_svg(scenarios, s, k, options, results));
+      io::write_text_atomic(path("trajectories/" + name),
+                            run_svg(scenarios, s, k, options, results));
       links += std::string(links.empty() ? "" : ", ") + "<a href=\"trajectories/" +
                xml_escape(name) + "\">run " + std::to_string(k) + "</a>";
     }

@@ -17,7 +17,8 @@ expect_eq "variants" "cdds_default cdds_default_nofilter cdds_default_alone cdds
 expect_eq "eval runs: 6 scenarios x 3" 18 "$(csv_field $csv 1 runs)"
 expect_eq "val runs: 5 scenarios x 1" 5 "$(csv_field $csv 9 runs)"
 expect_eq "stress runs: 4 scenarios x 2" 8 "$(csv_field $csv 17 runs)"
-expect_eq "suites" "eval val stress" "$(awk -F, 'NR > 1 && !($1 in s) { s[$1]; printf "%s%s", sep, $1; sep = " " }' $csv)"
+expect_eq "suites" "eval val stress" \
+  "$(awk -F, 'NR > 1 && !($1 in s) { s[$1]; printf "%s%s", sep, $1; sep = " " }' $csv)"
 expect_eq "the guarded variants never collide" 0 \
   "$(awk -F, '$2 ~ /^cdds_default/ { c += $5 } END { print c + 0 }' $csv)"
 bare=$(awk -F, '$2 ~ /^bare/ { c += $5 } END { print c + 0 }' $csv)
