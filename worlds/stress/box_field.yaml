@@ -1,6 +1,7 @@
 # Stress (worlds/stress/README.md): a 10 x 10 m room with 10-16 boxes drawn anew for every run,
 # some of them on the route, at any angle; the start is drawn too. The driver ignores the boxes,
 # so the chair meets faces and corners from every side, the LiDAR often sees them only glancingly.
+# Boxes are not kept off the goal: in some runs one covers it and no controller can succeed.
 name: box_field
 arena: {width: 10, height: 10}
 random_boxes:
