@@ -472,6 +472,17 @@ TEST(FootprintGuard, BacksUpStraightWhenTheUsersTurnWouldSwingTheRearIntoAWall) 
   EXPECT_GT(side, 0.01);
 }
 
+// The default config's guard (one control period's horizon, a 3 cm margin), with seen_only as
+// given and start_free m around the footprint taken as free at the start.
+FootprintGuard seen_guard(bool seen_only, double start_free) {
+  GuardSpec spec;
+  spec.horizon = 0.1;
+  spec.margin = 0.03;
+  spec.seen_only = seen_only;
+  spec.start_free = start_free;
+  return FootprintGuard(spec, ChairModel{}, GuardContext{});
+}
+
 }  // namespace
 
 TEST(FootprintGuard, SeenOnlyTurnsTheFootprintOnlyWhereItHasBeenOrHasSeen) {
@@ -483,12 +494,7 @@ TEST(FootprintGuard, SeenOnlyTurnsTheFootprintOnlyWhereItHasBeenOrHasSeen) {
   // space, the same turn passes: beside the chair was ahead of the LiDAR on the way.
   const std::vector<Segment> world = wall_ahead(1.0 - 0.55);
   auto turn_at_start = [&](bool seen_only, double start_free) {
-    GuardSpec spec;
-    spec.horizon = 0.1;
-    spec.margin = 0.03;
-    spec.seen_only = seen_only;
-    spec.start_free = start_free;
-    FootprintGuard g(spec, ChairModel{}, GuardContext{});
+    FootprintGuard g = seen_guard(seen_only, start_free);
     g.observe(scan_of(world, 0, 0, 0).data(), 0, 0);
     double v = 0, w = 1.0;
     g.apply(&v, &w);
@@ -501,12 +507,7 @@ TEST(FootprintGuard, SeenOnlyTurnsTheFootprintOnlyWhereItHasBeenOrHasSeen) {
   EXPECT_EQ(turn_at_start(false, 0.0), std::make_pair(0.0, 1.0));
   EXPECT_FALSE(FootprintGuard(GuardSpec{}, ChairModel{}, GuardContext{}).known_free(0, 0));
 
-  GuardSpec spec;
-  spec.horizon = 0.1;
-  spec.margin = 0.03;
-  spec.seen_only = true;
-  spec.start_free = 0;
-  FootprintGuard g(spec, ChairModel{}, GuardContext{});
+  FootprintGuard g = seen_guard(true, 0.0);
   const std::vector<Segment> far = wall_ahead(3.2);  // ends 1 m ahead of O after 1.5 m
   drive(g, far, 0.5, 31);
   EXPECT_TRUE(g.known_free(-0.6, 0.4));   // beside and behind the rear: driven past
@@ -524,12 +525,7 @@ TEST(FootprintGuard, SeenOnlyDoesNotCreepIntoUnseenSpaceByTurnsTooSmallToCount) 
   // step: with 1 cm it had turned 0.19 rad after 40 steps, into a box face 1 mm beside the rear
   // that no beam had seen (worlds/stress/box_field, docs/training.md "Fourteenth pass").
   const std::vector<Segment> world = wall_ahead(1.0 - 0.55);
-  GuardSpec spec;
-  spec.horizon = 0.1;
-  spec.margin = 0.03;
-  spec.seen_only = true;
-  spec.start_free = 0;
-  FootprintGuard g(spec, ChairModel{}, GuardContext{});
+  FootprintGuard g = seen_guard(true, 0.0);
   double w_measured = 0;
   for (int k = 0; k < 40; ++k) {
     g.observe(scan_of(world, g.odom_x(), g.odom_y(), g.odom_theta()).data(), 0, w_measured);
