@@ -6,20 +6,14 @@
 
 #include "cdds/control/make_controller.hpp"
 #include "cdds/eval/scenario.hpp"
+#include "eval_options.hpp"
 
 using namespace cdds::eval;
+using cdds::test::eval_options;
 
 namespace {
 
 const std::string kData = std::string(CDDS_SOURCE_DIR) + "/tests/eval/data/";
-
-EvalOptions options(std::vector<std::string> controllers, int runs) {
-  EvalOptions o;
-  o.controllers = std::move(controllers);
-  o.runs = runs;
-  o.seed = 7;
-  return o;
-}
 
 std::vector<JobResult> evaluate(const std::vector<Scenario>& sc, const EvalOptions& o) {
   return run_evaluation(sc, o, [](const std::string& name) {
@@ -37,7 +31,7 @@ size_t count(const std::string& text, const std::string& what) {
 
 TEST(Plots, ARandomBoxWorldPicturesEveryRunWithACollisionWithItsOwnBoxes) {
   const std::vector<Scenario> sc{load_scenario(kData + "boxes_ahead.yaml", {})};
-  const EvalOptions o = options({"brs", "vfh"}, 8);
+  const EvalOptions o = eval_options({"brs", "vfh"}, 8);
   const auto results = evaluate(sc, o);
   std::vector<int> collided;  // results are controller-major: brs's runs 0-7, then vfh's
   for (const JobResult& r : results) {
@@ -70,7 +64,7 @@ TEST(Plots, ARandomBoxWorldPicturesEveryRunWithACollisionWithItsOwnBoxes) {
 
 TEST(Plots, AFixedWorldHasNoRunPictures) {
   const std::vector<Scenario> sc{load_scenario(kData + "wall_ahead.yaml", {})};
-  const EvalOptions o = options({"brs"}, 2);
+  const EvalOptions o = eval_options({"brs"}, 2);
   const auto results = evaluate(sc, o);
   ASSERT_EQ(results[0].record.outcome, Outcome::kCollision);
   EXPECT_TRUE(pictured_runs(sc, 0, o, results).empty());

@@ -10,8 +10,10 @@
 #include "cdds/core/error.hpp"
 #include "cdds/eval/scenario.hpp"
 #include "cdds/eval/summary.hpp"
+#include "eval_options.hpp"
 
 using namespace cdds::eval;
+using cdds::test::eval_options;
 
 namespace {
 
@@ -20,14 +22,6 @@ const std::string kSuite = std::string(CDDS_SOURCE_DIR) + "/worlds/eval/";
 
 ControllerFactory factory() {
   return [](const std::string& name) { return cdds::control::make_controller(name); };
-}
-
-EvalOptions options(std::vector<std::string> controllers, int runs) {
-  EvalOptions o;
-  o.controllers = std::move(controllers);
-  o.runs = runs;
-  o.seed = 7;
-  return o;
 }
 
 std::string error_of(const std::function<void()>& f) {
@@ -43,7 +37,7 @@ std::string error_of(const std::function<void()>& f) {
 
 TEST(Runner, BrsDrivesIntoTheWallVfhStopsOrAvoidsIt) {
   const std::vector<Scenario> sc{load_scenario(kData + "wall_ahead.yaml", {})};
-  const auto results = run_evaluation(sc, options({"brs", "vfh"}, 2), factory());
+  const auto results = run_evaluation(sc, eval_options({"brs", "vfh"}, 2), factory());
   ASSERT_EQ(results.size(), 4u);
   for (const JobResult& r : results) {
     if (r.job.controller == 0) {
@@ -61,7 +55,7 @@ TEST(Runner, BrsDrivesIntoTheWallVfhStopsOrAvoidsIt) {
 
 TEST(Runner, EveryControllerMeetsTheSameDriverAndTheResultsDoNotDependOnThreads) {
   const std::vector<Scenario> sc{load_scenario(kSuite + "wall_follow.yaml", {})};
-  EvalOptions o = options({"brs", "brs2", "vfh"}, 2);
+  EvalOptions o = eval_options({"brs", "brs2", "vfh"}, 2);
   const ControllerFactory make = [](const std::string& name) {
     return cdds::control::make_controller(name == "brs2" ? "brs" : name);
   };
@@ -99,7 +93,7 @@ TEST(Runner, DoorSweepRunsEveryWidthAndKeepsStepsOfNominalRunsOnly) {
   const std::vector<Scenario> sc{load_scenario(kSuite + "door_open.yaml", {})};
   ASSERT_TRUE(sc[0].door_sweep);
   EXPECT_DOUBLE_EQ(sc[0].nominal_width, 0.81);
-  EvalOptions o = options({"brs"}, 2);
+  EvalOptions o = eval_options({"brs"}, 2);
   o.widths = {0.71, 1.31};
   const auto results = run_evaluation(sc, o, factory());
   ASSERT_EQ(results.size(), 6u);  // (nominal + 2 widths) x 2 runs
@@ -122,7 +116,7 @@ TEST(Runner, DoorSweepRunsEveryWidthAndKeepsStepsOfNominalRunsOnly) {
 
 TEST(Runner, RandomBoxesAreRecordedPerRunTheSameForEveryController) {
   const std::vector<Scenario> sc{load_scenario(kData + "boxes_ahead.yaml", {})};
-  const auto results = run_evaluation(sc, options({"brs", "vfh"}, 3), factory());
+  const auto results = run_evaluation(sc, eval_options({"brs", "vfh"}, 3), factory());
   ASSERT_EQ(results.size(), 6u);  // controller-major: brs runs 0-2, then vfh runs 0-2
   for (int run = 0; run < 3; ++run) {
     const auto& brs = results[static_cast<size_t>(run)].record.random_boxes;
@@ -140,7 +134,8 @@ TEST(Runner, RandomBoxesAreRecordedPerRunTheSameForEveryController) {
   EXPECT_NE(results[0].record.random_boxes[0].center.x, results[1].record.random_boxes[0].center.x);
   // A world without random boxes records none.
   const std::vector<Scenario> fixed{load_scenario(kData + "wall_ahead.yaml", {})};
-  EXPECT_TRUE(run_evaluation(fixed, options({"brs"}, 1), factory())[0].record.random_boxes.empty());
+  const auto fixed_results = run_evaluation(fixed, eval_options({"brs"}, 1), factory());
+  EXPECT_TRUE(fixed_results[0].record.random_boxes.empty());
 }
 
 TEST(Scenario, EvalSectionIsReadAndSkippedByTheWorldParser) {
