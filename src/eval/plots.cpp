@@ -110,7 +110,7 @@ std::string trajectories_svg(const std::vector<Scenario>& scenarios, size_t inde
   draw_world(m.svg, m.frame, w);
   // Random boxes differ between runs (never between controllers): each run's are drawn faintly,
   // so that the shade shows where boxes stood in how many runs.
-  const bool random = w.random_boxes.count_max > 0;
+  const bool random = w.random_boxes.enabled();
   if (random) {
     const double opacity = std::clamp(1.5 / options.runs, 0.04, 0.5);
     const std::string style = "fill=\"#555555\" fill-opacity=\"" + svg_num(opacity, 3) +
@@ -141,7 +141,7 @@ std::string trajectories_svg(const std::vector<Scenario>& scenarios, size_t inde
 std::vector<int> pictured_runs(const std::vector<Scenario>& scenarios, size_t index,
                                const EvalOptions& options, const std::vector<JobResult>& results) {
   std::vector<int> out;
-  if (scenarios[index].world->random_boxes.count_max == 0) return out;
+  if (!scenarios[index].world->random_boxes.enabled()) return out;
   std::vector<bool> collided(static_cast<size_t>(options.runs), false);
   for (const JobResult& r : results)
     if (nominal_run_of(r, index) && r.record.outcome == Outcome::kCollision)

@@ -213,7 +213,7 @@ std::vector<std::string> write_outputs(const std::string& dir,
     }
     html += "<figure><figcaption>" + xml_escape(scenarios[s].name) + " (" +
             xml_escape(scenarios[s].file) + ")" +
-            (scenarios[s].world->random_boxes.count_max > 0
+            (scenarios[s].world->random_boxes.enabled()
                  ? ". Boxes are drawn anew in every run, shaded by how many runs had one there"
                  : "") +
             (links.empty() ? "" : ". Runs with a collision, each with its boxes: " + links) +

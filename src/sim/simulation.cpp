@@ -149,7 +149,7 @@ void Simulation::place_random_doors() {
 void Simulation::place_random_boxes(const Pose& start) {
   const RandomBoxesSpec& s = world_spec_->random_boxes;
   boxes_.clear();
-  if (s.count_max == 0) return;
+  if (!s.enabled()) return;
   const int count = s.count_min + static_cast<int>(rng_.below(s.count_max - s.count_min + 1));
   const detail::ObstaclePoly fp(footprint_rect(*chair_spec_, start));
   const auto& route = world_spec_->route;

@@ -1,6 +1,7 @@
 // Space known to be free: where the chair's footprint has been, or where a LiDAR beam has gone
-// through. The footprint guard's back-up asks it before reversing, because the LiDAR does not
-// look back: a box's far face, never in view, is nowhere among the remembered points.
+// through. The footprint guard (seen_only) asks it wherever a command or a back-up step takes
+// the footprint's edge behind the LiDAR, which does not look there: a box's far face, never in
+// view, is nowhere among the remembered points.
 //
 // A grid of square cells in the guard's odometry frame. A cell is marked when a segment given
 // to mark_segment crosses it (a beam, up to and including the cell of its return) or when its

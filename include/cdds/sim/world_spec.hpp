@@ -53,6 +53,9 @@ struct RandomBoxesSpec {
   double clearance_route = 0.6;  // m, min distance box <-> route polyline; default 0.6
   double spacing = 0.0;          // m, min distance box <-> other obstacles; default 0
   int max_attempts = 100;        // draws per box before it is dropped; default 100
+
+  // Whether any box is placed at a reset.
+  bool enabled() const { return count_max > 0; }
 };
 
 // Either a fixed pose or a region (and heading range) the start pose is drawn from at reset.
