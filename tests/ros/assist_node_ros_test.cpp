@@ -307,6 +307,31 @@ TEST(AssistNodeParams, BadParametersAreOneErrorLineAndExitTwo) {
   EXPECT_EQ(heard, 0);
 }
 
+TEST_F(AssistNodeTest, TheSimulatedClockTicksOncePerPeriodAndFollowsJumps) {
+  start();
+  const ros::InputStep s = open_step();
+  for (int k = 0; k < 3; ++k) step(s);
+  ASSERT_GT(step(s).linear.x, 0.1);
+  // Clock messages within a period are no tick; the one reaching the next period is.
+  const int before = player->commands();
+  for (int64_t dt_us : {80000, 50000, 20000, 500}) {
+    ::ros::Time t;
+    t.fromNSec(player->now().toNSec() - dt_us * 1000);
+    player->publish_clock(t);
+    ::ros::WallDuration(0.05).sleep();
+  }
+  EXPECT_EQ(player->commands(), before);
+  ASSERT_GT(step(s).linear.x, 0.1);
+  EXPECT_EQ(player->commands(), before + 1);
+  // The clock going back to where it started (a bag played in a loop) ticks at once, with
+  // inputs of the new time the chair drives again; jumping 5 s ahead ticks at once too.
+  for (long jump : {-6L, 50L}) {
+    player->jump(jump);
+    step(s);
+    for (int k = 0; k < 3; ++k) EXPECT_GT(step(s).linear.x, 0.1) << "jump " << jump << ", " << k;
+  }
+}
+
 TEST_F(AssistNodeTest, MasterGoingAwayKeepsTheConnectionsAndTheWatchdogs) {
   start();
   const ros::InputStep s = open_step();

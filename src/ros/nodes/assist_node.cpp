@@ -1,11 +1,13 @@
 // cdds_assist_node: the exported policy and its footprint guard as a ROS node (docs/ros.md).
 // Subscribes scan, odom and joy (or user_cmd_vel); publishes cmd_vel from a timer at the
 // policy's control period, (0, 0) whenever an input is missing, stale or unreadable
-// (AssistCore); reports on /diagnostics.
+// (AssistCore); reports on /diagnostics. Under use_sim_time the tick follows /clock itself:
+// roscpp's timer polls a simulated clock once a millisecond, which would add up to 1 ms.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/Joy.h>
 #include <sensor_msgs/LaserScan.h>
 #include <tf2/LinearMath/Matrix3x3.h>
@@ -112,7 +114,10 @@ class AssistNode {
     }
     updater_.setHardwareID("cdds");
     updater_.add("cdds_assist", this, &AssistNode::diagnose);
-    timer_ = nh.createTimer(::ros::Duration(period_), &AssistNode::on_timer, this);
+    if (::ros::Time::isSimTime())
+      clock_sub_ = nh.subscribe("/clock", 1, &AssistNode::on_clock, this, hints);
+    else
+      timer_ = nh.createTimer(::ros::Duration(period_), &AssistNode::on_timer, this);
     last_diag_ = ::ros::Time::now();
   }
 
@@ -218,8 +223,24 @@ class AssistNode {
                   true, ::ros::Time::now().toSec());
   }
 
-  void on_timer(const ::ros::TimerEvent&) {
-    const TickResult r = core_.tick(::ros::Time::now().toSec());
+  void on_timer(const ::ros::TimerEvent&) { tick(::ros::Time::now()); }
+
+  // The simulated clock's own timer: a tick when the clock reaches the next period (then one
+  // period on, or one period after now if the clock jumped ahead), at once if it went back.
+  // Time 0 is no clock yet, as for roscpp's timer.
+  void on_clock(const rosgraph_msgs::Clock::ConstPtr& msg) {
+    const ::ros::Time now = msg->clock;
+    if (now.isZero()) return;
+    if (next_tick_.isZero() || now < last_clock_) next_tick_ = now;
+    last_clock_ = now;
+    if (now < next_tick_) return;
+    next_tick_ += ::ros::Duration(period_);
+    if (next_tick_ <= now) next_tick_ = now + ::ros::Duration(period_);
+    tick(now);
+  }
+
+  void tick(const ::ros::Time& now) {
+    const TickResult r = core_.tick(now.toSec());
     geometry_msgs::Twist out;
     out.linear.x = r.v;
     out.angular.z = r.omega;
@@ -294,8 +315,9 @@ class AssistNode {
   diagnostic_updater::Updater updater_;
   std::string hash_;
   ::ros::Publisher cmd_pub_;
-  ::ros::Subscriber scan_sub_, odom_sub_, user_sub_;
+  ::ros::Subscriber scan_sub_, odom_sub_, user_sub_, clock_sub_;
   ::ros::Timer timer_;
+  ::ros::Time next_tick_, last_clock_;  // the simulated clock's ticks
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::unique_ptr<ScanMapper> mapper_;

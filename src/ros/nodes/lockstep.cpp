@@ -112,6 +112,17 @@ void LockstepPlayer::start_clock() {
   return t;
 }
 
+void LockstepPlayer::publish_clock(const ::ros::Time& t) {
+  rosgraph_msgs::Clock c;
+  c.clock = t;
+  clock_pub_.publish(c);
+}
+
+int LockstepPlayer::commands() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return cmds_;
+}
+
 void LockstepPlayer::on_cmd(const geometry_msgs::Twist::ConstPtr& msg) {
   std::lock_guard<std::mutex> lock(mutex_);
   ++cmds_;

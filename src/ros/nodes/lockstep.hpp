@@ -56,6 +56,11 @@ class LockstepPlayer {
   double period() const { return 0.1; }
   // How long to wait between the inputs and the clock (s): 0 publishes at once.
   void set_settle(double s) { settle_ = s; }
+  // Moves the next step `periods` on (negative: back, as a rosbag played in a loop does).
+  void jump(long periods) { step_ += periods; }
+  // Publishes the clock at `t` alone; the number of commands received so far.
+  void publish_clock(const ::ros::Time& t);
+  int commands();
 
  private:
   void on_cmd(const geometry_msgs::Twist::ConstPtr& msg);
