@@ -61,6 +61,11 @@ if(CDDS_SANITIZE OR CDDS_FUZZ)
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
+# The sanitizer tier at -O1 (what ASan's documentation suggests): it compiles in about half
+# the time of -O3, and its unit tests are short.
+if(CDDS_SANITIZE AND NOT CDDS_FUZZ)
+  add_compile_options(-O1)
+endif()
 if(CDDS_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "CDDS_FUZZ needs clang (libFuzzer): -DCMAKE_C_COMPILER=clang "

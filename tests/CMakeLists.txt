@@ -23,6 +23,9 @@ function(cdds_test name)
   endif()
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT} ${fixture}
                        DISCOVERY_TIMEOUT 30)
+  if(T_LABEL STREQUAL "unit")
+    set_property(GLOBAL APPEND PROPERTY CDDS_UNIT_TESTS ${name})
+  endif()
 endfunction()
 
 # Each area's tests: every *_test.cpp in tests/<area>/ becomes one executable in the unit tier,
@@ -32,3 +35,8 @@ foreach(area core io sim env nn rl control eval train deploy ros drive cli sweep
     add_subdirectory(${area})
   endif()
 endforeach()
+
+# `cmake --build B --target cdds_unit_tests`: only what `ctest -L unit` runs (tools/test_sanitize.sh).
+get_property(unit_tests GLOBAL PROPERTY CDDS_UNIT_TESTS)
+add_custom_target(cdds_unit_tests)
+add_dependencies(cdds_unit_tests ${unit_tests})
