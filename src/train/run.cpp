@@ -167,246 +167,330 @@ void write_curves(const fs::path& dir) {
   }
 }
 
-}  // namespace
-
-int run_training(const TrainOptions& opt) {
-  // 1. The config, validated before anything is written.
-  const bool resuming = !opt.resume_dir.empty();
+// The run directory and its config, validated before anything is written: a new run's
+// (--config, --set, --seed, --envs; --out must be empty) or a resumed one's (config.yaml and
+// checkpoint.h5 of --resume, which must agree).
+struct RunDir {
   fs::path dir;
   RunConfig cfg;
-  if (resuming) {
-    dir = opt.resume_dir;
-    if (!fs::exists(dir / "config.yaml"))
+  bool resuming = false;
+};
+
+RunDir open_run_dir(const TrainOptions& opt) {
+  RunDir r;
+  r.resuming = !opt.resume_dir.empty();
+  if (r.resuming) {
+    r.dir = opt.resume_dir;
+    if (!fs::exists(r.dir / "config.yaml"))
       throw InputError("--resume " + opt.resume_dir + ": not a run directory (no config.yaml)");
-    if (!fs::exists(dir / "checkpoint.h5"))
+    if (!fs::exists(r.dir / "checkpoint.h5"))
       throw InputError("--resume " + opt.resume_dir + ": no checkpoint.h5 to resume from");
     if (!opt.config_path.empty() || !opt.overrides.empty() || opt.has_seed || opt.envs > 0)
       throw InputError("--resume continues a run with its recorded config: drop --config, --set, "
                        "--seed and --envs");
-    cfg = load_run_config((dir / "config.yaml").string(), {});
-    const CheckpointHeader header = read_checkpoint_header((dir / "checkpoint.h5").string());
-    if (header.config_hash != cfg.hash)
-      throw InputError((dir / "checkpoint.h5").string() + ": written for config " +
-                       header.config_hash + ", but config.yaml hashes to " + cfg.hash +
+    r.cfg = load_run_config((r.dir / "config.yaml").string(), {});
+    const CheckpointHeader header = read_checkpoint_header((r.dir / "checkpoint.h5").string());
+    if (header.config_hash != r.cfg.hash)
+      throw InputError((r.dir / "checkpoint.h5").string() + ": written for config " +
+                       header.config_hash + ", but config.yaml hashes to " + r.cfg.hash +
                        " (was config.yaml edited?)");
   } else {
     if (opt.config_path.empty()) throw InputError("train: give --config FILE or --resume DIR");
     std::vector<std::string> overrides = opt.overrides;
     if (opt.has_seed) overrides.push_back("seed=" + std::to_string(opt.seed));
     if (opt.envs > 0) overrides.push_back("train.envs=" + std::to_string(opt.envs));
-    cfg = load_run_config(opt.config_path, overrides);
-    dir = opt.out_dir.empty() ? default_out_dir(opt.config_path) : opt.out_dir;
-    if (dir_has_files(dir))
-      throw InputError("--out " + dir.string() +
-                       ": already holds files; continue that run with --resume " + dir.string() +
+    r.cfg = load_run_config(opt.config_path, overrides);
+    r.dir = opt.out_dir.empty() ? default_out_dir(opt.config_path) : opt.out_dir;
+    if (dir_has_files(r.dir))
+      throw InputError("--out " + r.dir.string() +
+                       ": already holds files; continue that run with --resume " + r.dir.string() +
                        " or choose another --out");
   }
-  if (opt.threads > 0) cfg.trainer.threads = opt.threads;
-
+  if (opt.threads > 0) r.cfg.trainer.threads = opt.threads;
   std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw RuntimeError(dir.string() + ": cannot create directory: " + ec.message());
-  if (!resuming) io::write_text_atomic((dir / "config.yaml").string(), cfg.resolved_yaml);
+  fs::create_directories(r.dir, ec);
+  if (ec) throw RuntimeError(r.dir.string() + ": cannot create directory: " + ec.message());
+  if (!r.resuming) io::write_text_atomic((r.dir / "config.yaml").string(), r.cfg.resolved_yaml);
+  return r;
+}
 
-  // 2. The components. Each draws from its own stream of the run's seed.
+std::vector<std::unique_ptr<env::Env>> make_envs(const RunConfig& cfg) {
   std::vector<std::unique_ptr<env::Env>> envs;
   for (int i = 0; i < cfg.trainer.envs; ++i) envs.push_back(make_env(cfg));
-  const std::vector<std::string> extra_names = envs[0]->extra_names();
-  rl::Td3 td3(cfg.td3, cfg.networks, cfg.obs_dim, cfg.act_dim, derive_seed(cfg.seed, 1));
-  rl::ReplayBuffer buffer(cfg.obs_dim, cfg.act_dim, cfg.trainer.buffer_capacity,
-                          derive_seed(cfg.seed, 2));
-  rl::Trainer trainer(cfg.trainer, std::move(envs), td3, buffer, derive_seed(cfg.seed, 3));
-  std::unique_ptr<env::Env> eval_env = make_env(cfg);
-  const uint64_t eval_seed = derive_seed(cfg.seed, 4);
-  RunState rs;
-  rs.best_params = td3.actor().params();
+  return envs;
+}
 
-  const VisitAll visit_all = [&](const std::function<void(const std::string&, const ComponentVisit&)>& fn) {
-    fn("", [&](StateVisitor& v) { td3.visit(v); });
-    if (cfg.checkpoint.replay_buffer) fn("", [&](StateVisitor& v) { buffer.visit(v); });
-    fn("", [&](StateVisitor& v) { trainer.visit(v); });
-    fn("", [&](StateVisitor& v) { rs.visit(v); });
-  };
-  const fs::path ckpt = dir / "checkpoint.h5";
-  if (resuming) {
-    load_checkpoint(ckpt.string(), visit_all);
-    truncate_csv(dir / "metrics.csv", trainer.episodes());
-    truncate_csv(dir / "eval.csv", trainer.episodes());
-    remove_snapshots_after(dir / "snapshots", trainer.env_steps());
+// One training run: its components (each drawing from its own stream of the run's seed), its
+// outputs (metrics.csv, eval.csv, snapshots/, checkpoint.h5, summary.json, the actors) and the
+// loop, one round (an episode in each environment) at a time, as named phases.
+class TrainingRun {
+ public:
+  TrainingRun(const TrainOptions& opt, RunDir run)
+      : opt_(opt),
+        dir_(std::move(run.dir)),
+        cfg_(std::move(run.cfg)),
+        resuming_(run.resuming),
+        td3_(cfg_.td3, cfg_.networks, cfg_.obs_dim, cfg_.act_dim, derive_seed(cfg_.seed, 1)),
+        buffer_(cfg_.obs_dim, cfg_.act_dim, cfg_.trainer.buffer_capacity,
+                derive_seed(cfg_.seed, 2)),
+        trainer_(cfg_.trainer, make_envs(cfg_), td3_, buffer_, derive_seed(cfg_.seed, 3)),
+        eval_env_(make_env(cfg_)),
+        eval_seed_(derive_seed(cfg_.seed, 4)),
+        extra_names_(eval_env_->extra_names()),
+        ckpt_(dir_ / "checkpoint.h5"),
+        wheelchair_(cfg_.env_type == EnvType::kWheelchair),
+        snap_every_(wheelchair_ ? cfg_.checkpoint.snapshot_every : 0),
+        progress_(cfg_.logging.progress, cfg_.logging.log_every) {
+    rs_.best_params = td3_.actor().params();
+    if (resuming_) {
+      load_checkpoint(ckpt_.string(), visitor());
+      truncate_csv(dir_ / "metrics.csv", trainer_.episodes());
+      truncate_csv(dir_ / "eval.csv", trainer_.episodes());
+      remove_snapshots_after(dir_ / "snapshots", trainer_.env_steps());
+    }
+    open_outputs();
   }
-  const bool wheelchair = cfg.env_type == EnvType::kWheelchair;
-  auto save_actor_file = [&](const Eigen::VectorXf& params, const fs::path& path) {
-    if (!wheelchair) return;
-    nn::Mlp actor = td3.actor();
+
+  int run() {
+    InterruptGuard interrupt;
+    auto last = std::chrono::steady_clock::now();
+    while (!trainer_.finished()) {
+      const int64_t episodes_before = trainer_.episodes();
+      const int64_t steps_before = trainer_.env_steps();
+      const std::vector<rl::EpisodeStats> round = trainer_.run_round();  // collect and update
+      const auto now = std::chrono::steady_clock::now();
+      const double round_s = std::chrono::duration<double>(now - last).count();
+      last = now;
+      rs_.wall_time += round_s;
+      record(round);
+      if (diverged(round)) return stop_diverged();
+      const int64_t done = trainer_.episodes();
+      if (crossed(cfg_.evaluation.every, episodes_before, done)) evaluate();
+      // The snapshot before the checkpoint: a run killed between the two writes it again on resume.
+      if (crossed(snap_every_, steps_before, trainer_.env_steps())) snapshot();
+      if (crossed(cfg_.checkpoint.every, episodes_before, done)) checkpoint();
+      report(round, steps_before, round_s);
+      if (InterruptGuard::requested() ||
+          (opt_.stop_after_episodes > 0 && done >= opt_.stop_after_episodes &&
+           !trainer_.finished()))
+        return stop_interrupted();
+    }
+    return finish();
+  }
+
+ private:
+  static bool crossed(int64_t every, int64_t before, int64_t after) {
+    return every > 0 && before / every != after / every;
+  }
+
+  // Every component's state, in the checkpoint's order.
+  VisitAll visitor() {
+    return [this](const std::function<void(const std::string&, const ComponentVisit&)>& fn) {
+      fn("", [this](StateVisitor& v) { td3_.visit(v); });
+      if (cfg_.checkpoint.replay_buffer) fn("", [this](StateVisitor& v) { buffer_.visit(v); });
+      fn("", [this](StateVisitor& v) { trainer_.visit(v); });
+      fn("", [this](StateVisitor& v) { rs_.visit(v); });
+    };
+  }
+
+  void open_outputs() {
+    std::vector<std::string> metrics_header = {"episode", "env_steps", "return", "length",
+                                               "collision"};
+    for (const auto& n : extra_names_) metrics_header.push_back(n);
+    for (const char* n : {"critic_loss", "actor_loss", "mean_q", "sigma", "updates_per_s",
+                          "wall_time"})
+      metrics_header.emplace_back(n);
+    metrics_ = std::make_unique<io::CsvWriter>((dir_ / "metrics.csv").string(), metrics_header,
+                                               resuming_);
+    std::vector<std::string> eval_header = {"episode", "env_steps", "return_mean", "return_std",
+                                            "collision_rate", "length_mean"};
+    for (const auto& n : extra_names_) eval_header.push_back(n);
+    eval_header.emplace_back("best");
+    eval_csv_ = std::make_unique<io::CsvWriter>((dir_ / "eval.csv").string(), eval_header,
+                                                resuming_);
+    progress_.note(std::string(resuming_ ? "resuming " : "training ") + dir_.string() +
+                   " (config " + cfg_.hash + ", " + std::to_string(cfg_.trainer.envs) +
+                   " env(s), " + std::to_string(trainer_.threads()) + " thread(s))" +
+                   (resuming_ ? " from episode " + std::to_string(trainer_.episodes()) : ""));
+    if (snap_every_ > 0) {
+      std::error_code ec;
+      fs::create_directories(dir_ / "snapshots", ec);
+      if (ec)
+        throw RuntimeError((dir_ / "snapshots").string() + ": cannot create directory: " +
+                           ec.message());
+    }
+  }
+
+  // metrics.csv: a row per finished episode.
+  void record(const std::vector<rl::EpisodeStats>& round) {
+    for (const auto& st : round) {
+      std::vector<std::string> row = {std::to_string(st.episode + 1), std::to_string(st.env_steps),
+                                      io::fmt_number(st.ret), std::to_string(st.length),
+                                      st.terminated ? "1" : "0"};
+      for (size_t i = 0; i < extra_names_.size(); ++i)
+        row.push_back(io::fmt_number(i < st.extras_mean.size() ? st.extras_mean[i] : std::nan("")));
+      for (double v : {st.critic_loss, st.actor_loss, st.mean_q, st.sigma, st.updates_per_s,
+                       rs_.wall_time})
+        row.push_back(io::fmt_number(v));
+      metrics_->row(row);
+      rs_.push(st.ret, st.terminated);
+    }
+  }
+
+  bool diverged(const std::vector<rl::EpisodeStats>& round) const {
+    return !all_finite(td3_) ||
+           std::any_of(round.begin(), round.end(), [](const rl::EpisodeStats& s) {
+             return std::isinf(s.critic_loss) || std::isinf(s.actor_loss);
+           });
+  }
+
+  // eval.csv: the deterministic evaluation; best_actor.h5 when it is the best so far.
+  void evaluate() {
+    const Evaluation e =
+        summarise(rl::evaluate(*eval_env_, td3_, cfg_.evaluation.episodes, eval_seed_));
+    // The actor changes at the policy_delay-th update; an evaluation of the initial actor
+    // (before learning starts) is recorded but cannot become best_actor.h5: a residual actor
+    // starts as the user's pass-through and could otherwise win on return alone.
+    const bool trained = trainer_.updates() >= cfg_.td3.policy_delay;
+    const bool best = trained && e.return_mean > rs_.best_eval;
+    if (best) {
+      rs_.best_eval = e.return_mean;
+      rs_.best_params = td3_.actor().params();
+      save_actor_file(rs_.best_params, dir_ / "best_actor.h5");
+    }
+    std::vector<std::string> row = {std::to_string(trainer_.episodes()),
+                                    std::to_string(trainer_.env_steps()),
+                                    io::fmt_number(e.return_mean), io::fmt_number(e.return_std),
+                                    io::fmt_number(e.collision_rate), io::fmt_number(e.length_mean)};
+    for (size_t i = 0; i < extra_names_.size(); ++i) row.push_back(io::fmt_number(extra(e, i)));
+    row.push_back(best ? "1" : "0");
+    eval_csv_->row(row);
+  }
+
+  void snapshot() {
+    const int64_t steps = trainer_.env_steps();
+    save_actor_file(td3_.actor().params(), dir_ / "snapshots" / snapshot_name(steps));
+  }
+
+  void checkpoint() {
+    save_checkpoint(ckpt_.string(), {cfg_.resolved_yaml, cfg_.hash, trainer_.episodes()},
+                    visitor());
+  }
+
+  void report(const std::vector<rl::EpisodeStats>& round, int64_t steps_before, double round_s) {
+    ProgressSnapshot snap;
+    snap.episode = trainer_.episodes();
+    snap.total_episodes = cfg_.trainer.total_episodes;
+    snap.total_steps = cfg_.trainer.total_steps;
+    snap.env_steps = trainer_.env_steps();
+    snap.mean_return10 = rs_.mean_recent_return();
+    snap.collision_rate10 = rs_.recent_collision_rate();
+    snap.steps_per_s = round_s > 0 ? (trainer_.env_steps() - steps_before) / round_s : 0;
+    snap.updates_per_s = round.empty() ? 0 : round.back().updates_per_s;
+    progress_.update(snap);
+  }
+
+  int stop_diverged() {
+    progress_.finish("");
+    write_summary("diverged", nullptr);
+    std::fprintf(stderr,
+                 "cdds: error: training diverged at episode %lld (non-finite loss or weights); "
+                 "the last good checkpoint is %s\n",
+                 static_cast<long long>(trainer_.episodes()), ckpt_.string().c_str());
+    return kExitDiverged;
+  }
+
+  int stop_interrupted() {
+    checkpoint();
+    write_summary("interrupted", nullptr);
+    write_curves(dir_);
+    progress_.finish("interrupted at episode " + std::to_string(trainer_.episodes()) +
+                     "; checkpoint written to " + ckpt_.string() +
+                     "; continue with: cdds train --resume " + dir_.string());
+    return kExitInterrupted;
+  }
+
+  // The end: a final evaluation, the last checkpoint and the exported actors.
+  int finish() {
+    const Evaluation fin = summarise(rl::evaluate(*eval_env_, td3_, cfg_.evaluation.final_episodes,
+                                                  derive_seed(cfg_.seed, 5)));
+    if (rs_.best_eval == -std::numeric_limits<double>::infinity()) {
+      // No periodic evaluation of a trained actor ran: the final actor is the best known.
+      rs_.best_eval = fin.return_mean;
+      rs_.best_params = td3_.actor().params();
+      save_actor_file(rs_.best_params, dir_ / "best_actor.h5");
+    }
+    checkpoint();
+    save_actor_file(td3_.actor().params(), dir_ / "actor.h5");
+    write_summary("ok", &fin);
+    write_curves(dir_);
+    char msg[256];
+    std::snprintf(msg, sizeof msg,
+                  "done: %lld episodes, %lld env steps in %s; objective (mean return of the last "
+                  "10 episodes) %.3f; final evaluation return %.3f +- %.3f, collision rate %.2f",
+                  static_cast<long long>(trainer_.episodes()),
+                  static_cast<long long>(trainer_.env_steps()),
+                  format_duration(rs_.wall_time).c_str(), rs_.mean_recent_return(),
+                  fin.return_mean, fin.return_std, fin.collision_rate);
+    progress_.finish(msg);
+    std::printf("run directory: %s\n", dir_.string().c_str());
+    return kExitDone;
+  }
+
+  void save_actor_file(const Eigen::VectorXf& params, const fs::path& path) const {
+    if (!wheelchair_) return;
+    nn::Mlp actor = td3_.actor();
     actor.params() = params;
-    deploy::save_actor(path.string(), make_actor_model(actor, cfg, opt.git_revision));
-  };
-  auto checkpoint = [&] {
-    save_checkpoint(ckpt.string(), {cfg.resolved_yaml, cfg.hash, trainer.episodes()}, visit_all);
-  };
+    deploy::save_actor(path.string(), make_actor_model(actor, cfg_, opt_.git_revision));
+  }
 
-  // 3. The outputs.
-  std::vector<std::string> metrics_header = {"episode", "env_steps", "return", "length", "collision"};
-  for (const auto& n : extra_names) metrics_header.push_back(n);
-  for (const char* n : {"critic_loss", "actor_loss", "mean_q", "sigma", "updates_per_s", "wall_time"})
-    metrics_header.emplace_back(n);
-  io::CsvWriter metrics((dir / "metrics.csv").string(), metrics_header, resuming);
-  std::vector<std::string> eval_header = {"episode", "env_steps", "return_mean", "return_std",
-                                          "collision_rate", "length_mean"};
-  for (const auto& n : extra_names) eval_header.push_back(n);
-  eval_header.emplace_back("best");
-  io::CsvWriter eval_csv((dir / "eval.csv").string(), eval_header, resuming);
-
-  auto write_summary = [&](const std::string& status, const Evaluation* final_eval) {
+  void write_summary(const std::string& status, const Evaluation* final_eval) const {
     io::JsonObject s;
     s.string("status", status)
-        .number("objective", rs.mean_recent_return())
-        .integer("episodes", trainer.episodes())
-        .integer("env_steps", trainer.env_steps())
-        .number("wall_time_s", rs.wall_time)
-        .string("config_hash", cfg.hash)
-        .string("git_revision", opt.git_revision)
-        .string("instruction_set", opt.instruction_set);
+        .number("objective", rs_.mean_recent_return())
+        .integer("episodes", trainer_.episodes())
+        .integer("env_steps", trainer_.env_steps())
+        .number("wall_time_s", rs_.wall_time)
+        .string("config_hash", cfg_.hash)
+        .string("git_revision", opt_.git_revision)
+        .string("instruction_set", opt_.instruction_set);
     if (final_eval) {
       io::JsonObject fe;
       fe.number("return_mean", final_eval->return_mean)
           .number("return_std", final_eval->return_std)
           .number("collision_rate", final_eval->collision_rate);
-      for (size_t i = 0; i < extra_names.size(); ++i) fe.number(extra_names[i], extra(*final_eval, i));
+      for (size_t i = 0; i < extra_names_.size(); ++i)
+        fe.number(extra_names_[i], extra(*final_eval, i));
       fe.integer("episodes", final_eval->episodes);
       s.object("final_eval", fe);
     }
-    s.number("best_eval_return", rs.best_eval);
-    io::write_text_atomic((dir / "summary.json").string(), s.dump());
-  };
-
-  Progress progress(cfg.logging.progress, cfg.logging.log_every);
-  progress.note(std::string(resuming ? "resuming " : "training ") + dir.string() + " (config " +
-                cfg.hash + ", " + std::to_string(cfg.trainer.envs) + " env(s), " +
-                std::to_string(trainer.threads()) + " thread(s))" +
-                (resuming ? " from episode " + std::to_string(trainer.episodes()) : ""));
-
-  const int64_t snap_every = cfg.checkpoint.snapshot_every;
-  if (snap_every > 0 && wheelchair) {
-    fs::create_directories(dir / "snapshots", ec);
-    if (ec)
-      throw RuntimeError((dir / "snapshots").string() + ": cannot create directory: " +
-                         ec.message());
+    s.number("best_eval_return", rs_.best_eval);
+    io::write_text_atomic((dir_ / "summary.json").string(), s.dump());
   }
 
-  // 4. The loop, one round (an episode in each environment) at a time.
-  InterruptGuard guard;
-  auto last = std::chrono::steady_clock::now();
-  while (!trainer.finished()) {
-    const int64_t before = trainer.episodes();
-    const int64_t steps_before = trainer.env_steps();
-    const std::vector<rl::EpisodeStats> round = trainer.run_round();
-    const auto now = std::chrono::steady_clock::now();
-    const double round_s = std::chrono::duration<double>(now - last).count();
-    last = now;
-    rs.wall_time += round_s;
+  const TrainOptions& opt_;
+  const fs::path dir_;
+  const RunConfig cfg_;
+  const bool resuming_;
+  rl::Td3 td3_;
+  rl::ReplayBuffer buffer_;
+  rl::Trainer trainer_;
+  std::unique_ptr<env::Env> eval_env_;
+  const uint64_t eval_seed_;
+  const std::vector<std::string> extra_names_;
+  const fs::path ckpt_;
+  const bool wheelchair_;
+  const int64_t snap_every_;  // 0: no snapshots (and none for Pendulum)
+  RunState rs_;
+  std::unique_ptr<io::CsvWriter> metrics_, eval_csv_;
+  Progress progress_;
+};
 
-    for (const auto& st : round) {
-      std::vector<std::string> row = {std::to_string(st.episode + 1), std::to_string(st.env_steps),
-                                      io::fmt_number(st.ret), std::to_string(st.length),
-                                      st.terminated ? "1" : "0"};
-      for (size_t i = 0; i < extra_names.size(); ++i)
-        row.push_back(io::fmt_number(i < st.extras_mean.size() ? st.extras_mean[i] : std::nan("")));
-      for (double v : {st.critic_loss, st.actor_loss, st.mean_q, st.sigma, st.updates_per_s, rs.wall_time})
-        row.push_back(io::fmt_number(v));
-      metrics.row(row);
-      rs.push(st.ret, st.terminated);
-    }
+}  // namespace
 
-    const bool diverged = !all_finite(td3) ||
-                          std::any_of(round.begin(), round.end(), [](const rl::EpisodeStats& s) {
-                            return std::isinf(s.critic_loss) || std::isinf(s.actor_loss);
-                          });
-    if (diverged) {
-      progress.finish("");
-      write_summary("diverged", nullptr);
-      std::fprintf(stderr,
-                   "cdds: error: training diverged at episode %lld (non-finite loss or weights); "
-                   "the last good checkpoint is %s\n",
-                   static_cast<long long>(trainer.episodes()), ckpt.string().c_str());
-      return kExitDiverged;
-    }
-
-    const int64_t done = trainer.episodes();
-    auto crossed = [&](int every) { return every > 0 && before / every != done / every; };
-    if (crossed(cfg.evaluation.every)) {
-      const Evaluation e =
-          summarise(rl::evaluate(*eval_env, td3, cfg.evaluation.episodes, eval_seed));
-      // The actor changes at the policy_delay-th update; an evaluation of the initial actor
-      // (before learning starts) is recorded but cannot become best_actor.h5: a residual actor
-      // starts as the user's pass-through and could otherwise win on return alone.
-      const bool trained = trainer.updates() >= cfg.td3.policy_delay;
-      const bool best = trained && e.return_mean > rs.best_eval;
-      if (best) {
-        rs.best_eval = e.return_mean;
-        rs.best_params = td3.actor().params();
-        save_actor_file(rs.best_params, dir / "best_actor.h5");
-      }
-      std::vector<std::string> row = {std::to_string(done), std::to_string(trainer.env_steps()),
-                                      io::fmt_number(e.return_mean), io::fmt_number(e.return_std),
-                                      io::fmt_number(e.collision_rate), io::fmt_number(e.length_mean)};
-      for (size_t i = 0; i < extra_names.size(); ++i) row.push_back(io::fmt_number(extra(e, i)));
-      row.push_back(best ? "1" : "0");
-      eval_csv.row(row);
-    }
-    // The snapshot before the checkpoint: a run killed between the two writes it again on resume.
-    const int64_t steps = trainer.env_steps();
-    if (snap_every > 0 && wheelchair && steps_before / snap_every != steps / snap_every)
-      save_actor_file(td3.actor().params(), dir / "snapshots" / snapshot_name(steps));
-    if (crossed(cfg.checkpoint.every)) checkpoint();
-
-    ProgressSnapshot snap;
-    snap.episode = done;
-    snap.total_episodes = cfg.trainer.total_episodes;
-    snap.total_steps = cfg.trainer.total_steps;
-    snap.env_steps = trainer.env_steps();
-    snap.mean_return10 = rs.mean_recent_return();
-    snap.collision_rate10 = rs.recent_collision_rate();
-    snap.steps_per_s = round_s > 0 ? (trainer.env_steps() - steps_before) / round_s : 0;
-    snap.updates_per_s = round.empty() ? 0 : round.back().updates_per_s;
-    progress.update(snap);
-
-    const bool stop_requested =
-        InterruptGuard::requested() ||
-        (opt.stop_after_episodes > 0 && done >= opt.stop_after_episodes && !trainer.finished());
-    if (stop_requested) {
-      checkpoint();
-      write_summary("interrupted", nullptr);
-      write_curves(dir);
-      progress.finish("interrupted at episode " + std::to_string(done) + "; checkpoint written to " +
-                      ckpt.string() + "; continue with: cdds train --resume " + dir.string());
-      return kExitInterrupted;
-    }
-  }
-
-  // 5. The end: a final evaluation, the last checkpoint and the exported actors.
-  const Evaluation fin =
-      summarise(rl::evaluate(*eval_env, td3, cfg.evaluation.final_episodes, derive_seed(cfg.seed, 5)));
-  if (rs.best_eval == -std::numeric_limits<double>::infinity()) {
-    // No periodic evaluation of a trained actor ran: the final actor is the best known.
-    rs.best_eval = fin.return_mean;
-    rs.best_params = td3.actor().params();
-    save_actor_file(rs.best_params, dir / "best_actor.h5");
-  }
-  checkpoint();
-  save_actor_file(td3.actor().params(), dir / "actor.h5");
-  write_summary("ok", &fin);
-  write_curves(dir);
-  char msg[256];
-  std::snprintf(msg, sizeof msg,
-                "done: %lld episodes, %lld env steps in %s; objective (mean return of the last 10 "
-                "episodes) %.3f; final evaluation return %.3f +- %.3f, collision rate %.2f",
-                static_cast<long long>(trainer.episodes()), static_cast<long long>(trainer.env_steps()),
-                format_duration(rs.wall_time).c_str(), rs.mean_recent_return(), fin.return_mean,
-                fin.return_std, fin.collision_rate);
-  progress.finish(msg);
-  std::printf("run directory: %s\n", dir.string().c_str());
-  return kExitDone;
+int run_training(const TrainOptions& opt) {
+  TrainingRun run(opt, open_run_dir(opt));
+  return run.run();
 }
 
 }  // namespace cdds::train
