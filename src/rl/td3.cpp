@@ -41,6 +41,32 @@ void Td3::act_batch(const Eigen::MatrixXf& obs, Eigen::MatrixXf& out) const {
   out = actor_.forward(obs, nullptr, act_cache_);
 }
 
+namespace {
+
+// The update's threading, and all of it: first() and second() side by side on two threads when
+// `two`, else one after the other in that order. Each writes only its own outputs, so the
+// results are the same either way (every product inside is single-threaded).
+template <class F, class G>
+void side_by_side(bool two, F&& first, G&& second) {
+#pragma omp parallel sections num_threads(2) if (two)
+  {
+#pragma omp section
+    first();
+#pragma omp section
+    second();
+  }
+}
+
+// block(0, begin, cols) and block(1, ...) over the batch's two column blocks, always cut the
+// same way ([0, n/2) and [n/2, n)), side by side when `two`.
+template <class F>
+void by_halves(bool two, Eigen::Index n, F&& block) {
+  side_by_side(two, [&] { block(0, Eigen::Index(0), n / 2); },
+               [&] { block(1, n / 2, n - n / 2); });
+}
+
+}  // namespace
+
 void Td3::compute_target(const Batch& b, Eigen::Matrix<float, 1, Eigen::Dynamic>& y) {
   compute_target(b, y, Eigen::nbThreads() > 1);
 }
@@ -53,22 +79,19 @@ void Td3::compute_target(const Batch& b, Eigen::Matrix<float, 1, Eigen::Dynamic>
   //    The batch is cut into two column blocks (two threads if `twin`), always the same way;
   //    the first block's thread also draws the noise, in column order.
   const Eigen::Index n = b.next_obs.cols();
-  const Eigen::Index cut[3] = {0, n / 2, n};
   next_act_.resize(act_dim_, n);
   target_noise_.resize(act_dim_, n);
-#pragma omp parallel for num_threads(2) if (twin) schedule(static)
-  for (int p = 0; p < 2; ++p) {
+  by_halves(twin, n, [&](int p, Eigen::Index begin, Eigen::Index cols) {
     if (p == 0)
       for (Eigen::Index j = 0; j < n; ++j)
         for (Eigen::Index i = 0; i < act_dim_; ++i)
           target_noise_(i, j) = std::clamp(
               noise_sigma * static_cast<float>(noise_rng_.normal()), -noise_clip, noise_clip);
-    const Eigen::Index cols = cut[p + 1] - cut[p];
-    if (cols == 0) continue;
-    part_[p].obs = b.next_obs.middleCols(cut[p], cols);
-    next_act_.middleCols(cut[p], cols) =
+    if (cols == 0) return;
+    part_[p].obs = b.next_obs.middleCols(begin, cols);
+    next_act_.middleCols(begin, cols) =
         actor_target_.forward(part_[p].obs, nullptr, part_[p].work.actor);
-  }
+  });
   next_act_ = (next_act_ + target_noise_).unaryExpr([](float a) {
     return std::clamp(a, -1.f, 1.f);
   });
@@ -76,13 +99,8 @@ void Td3::compute_target(const Batch& b, Eigen::Matrix<float, 1, Eigen::Dynamic>
   // 2. Clipped double-Q target: y = r + gamma * not_done * min(Q1'(s', a'), Q2'(s', a')),
   //    or with target_min_weight beta < 1, beta * min + (1 - beta) * max.
   //    The twin target critics run on two threads if `twin`.
-#pragma omp parallel sections num_threads(2) if (twin)
-  {
-#pragma omp section
-    q1_target_.forward(b.next_obs, &next_act_, target_q1_cache_);
-#pragma omp section
-    q2_target_.forward(b.next_obs, &next_act_, target_q2_cache_);
-  }
+  side_by_side(twin, [&] { q1_target_.forward(b.next_obs, &next_act_, target_q1_cache_); },
+               [&] { q2_target_.forward(b.next_obs, &next_act_, target_q2_cache_); });
   const auto& tq1 = target_q1_cache_.h.back();
   const auto& tq2 = target_q2_cache_.h.back();
   y.resize(b.reward.size());
@@ -137,26 +155,19 @@ UpdateStats Td3::update(const Batch& b) {
   // 3. Critic step on MSE(Q1, y) + MSE(Q2, y): each critic's term and Adam step on its own
   //    thread (the terms are independent), the joint gradient-norm clipping in between.
   float mean_q = 0, loss1 = 0, loss2 = 0;
-#pragma omp parallel sections num_threads(2) if (twin)
-  {
-#pragma omp section
-    loss1 = critic_term_backward(q1_, b.obs, b.act, y_, work_.q1, work_.dq1, &mean_q);
-#pragma omp section
-    loss2 = critic_term_backward(q2_, b.obs, b.act, y_, work_.q2, work_.dq2,
-                                 static_cast<float*>(nullptr));
-  }
+  side_by_side(
+      twin, [&] { loss1 = critic_term_backward(q1_, b.obs, b.act, y_, work_.q1, work_.dq1, &mean_q); },
+      [&] {
+        loss2 = critic_term_backward(q2_, b.obs, b.act, y_, work_.q2, work_.dq2,
+                                     static_cast<float*>(nullptr));
+      });
   clock.lap(&prof.critic);
   stats.critic_loss = double(loss1) + double(loss2);
   stats.mean_q = mean_q;
   if (config_.max_grad_norm > 0)
     nn::clip_grad_norm(q1_.grads(), q2_.grads(), config_.max_grad_norm);
-#pragma omp parallel sections num_threads(2) if (twin)
-  {
-#pragma omp section
-    q1_opt_.step(q1_.params(), q1_.grads());
-#pragma omp section
-    q2_opt_.step(q2_.params(), q2_.grads());
-  }
+  side_by_side(twin, [&] { q1_opt_.step(q1_.params(), q1_.grads()); },
+               [&] { q2_opt_.step(q2_.params(), q2_.grads()); });
   clock.lap(&prof.critic_adam);
 
   // 4. Every policy_delay iterations: actor step on -mean Q1(s, actor(s)), then soft updates.
@@ -164,36 +175,30 @@ UpdateStats Td3::update(const Batch& b) {
     //    The two column blocks of the batch contribute their parts of the loss and of the
     //    gradient side by side; the parts are summed in a fixed order.
     const Eigen::Index n = b.obs.cols();
-    const Eigen::Index cut[3] = {0, n / 2, n};
     float part_loss[2] = {0.f, 0.f};
-#pragma omp parallel for num_threads(2) if (twin) schedule(static)
-    for (int p = 0; p < 2; ++p) {
-      const Eigen::Index cols = cut[p + 1] - cut[p];
+    by_halves(twin, n, [&](int p, Eigen::Index begin, Eigen::Index cols) {
       part_[p].grads.setZero(actor_.params().size());
-      if (cols == 0) continue;
-      part_[p].obs = b.obs.middleCols(cut[p], cols);
+      if (cols == 0) return;
+      part_[p].obs = b.obs.middleCols(begin, cols);
       part_loss[p] =
           actor_term_backward<float>(actor_, q1_, part_[p].obs, n, part_[p].work, &part_[p].grads);
-    }
+    });
     clock.lap(&prof.actor);
     stats.actor_loss = double(part_loss[0]) + double(part_loss[1]);
     //    The critics' soft updates do not depend on the actor step: they run beside it.
-#pragma omp parallel sections num_threads(2) if (twin)
-    {
-#pragma omp section
-      {
-        actor_.grads() = part_[0].grads + part_[1].grads;
-        if (config_.max_grad_norm > 0)
-          nn::clip_grad_norm(actor_.grads(), no_grads_, config_.max_grad_norm);
-        actor_opt_.step(actor_.params(), actor_.grads());
-        soft_update(actor_, actor_target_);
-      }
-#pragma omp section
-      {
-        soft_update(q1_, q1_target_);
-        soft_update(q2_, q2_target_);
-      }
-    }
+    side_by_side(
+        twin,
+        [&] {
+          actor_.grads() = part_[0].grads + part_[1].grads;
+          if (config_.max_grad_norm > 0)
+            nn::clip_grad_norm(actor_.grads(), no_grads_, config_.max_grad_norm);
+          actor_opt_.step(actor_.params(), actor_.grads());
+          soft_update(actor_, actor_target_);
+        },
+        [&] {
+          soft_update(q1_, q1_target_);
+          soft_update(q2_, q2_target_);
+        });
     clock.lap(&prof.actor_adam);
     ++prof.actor_updates;
     stats.actor_updated = true;
