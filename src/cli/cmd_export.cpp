@@ -120,6 +120,7 @@ void register_export(CLI::App& app) {
     std::string run, actor, out, onnx, which = "best";
     std::string output_filter, arbitration, guard, backup, seen_only;
     int scan_latency = -1;
+    double odometry_tolerance = -1;
     int last = 5;
   };
   auto opt = std::make_shared<Options>();
@@ -172,7 +173,12 @@ void register_export(CLI::App& app) {
       "--scan-latency", opt->scan_latency,
       "K (control periods, 0-10): the LiDAR's scans reach the guard K periods late; it places "
       "their returns where the chair was then (docs/formats.md, \"Footprint guard\")");
-  cmd->callback([opt, run, actor, last, cmd, latency, out, onnx] {
+  CLI::Option* tolerance = cmd->add_option(
+      "--odometry-tolerance", opt->odometry_tolerance,
+      "E (0-0.5): the odometry's speeds may be off by this share of the true ones; the guard "
+      "keeps remembered points clear with the region such errors may have moved them over "
+      "(docs/formats.md, \"Odometry tolerance\")");
+  cmd->callback([opt, run, actor, last, cmd, latency, tolerance, out, onnx] {
     if (run->count() == 0 && actor->count() == 0)
       throw InputError("export: give --run DIR or --actor FILE");
     if (out->count() == 0 && onnx->count() == 0)
@@ -209,6 +215,12 @@ void register_export(CLI::App& app) {
                          std::to_string(deploy::kMaxScanLatency) + " control periods, got " +
                          std::to_string(opt->scan_latency));
       o.scan_latency = opt->scan_latency;
+    }
+    if (tolerance->count() > 0) {
+      if (!(opt->odometry_tolerance >= 0 && opt->odometry_tolerance <= 0.5))
+        throw InputError("--odometry-tolerance: expected 0 to 0.5, got " +
+                         std::to_string(opt->odometry_tolerance));
+      o.odometry_tolerance = opt->odometry_tolerance;
     }
     const std::string source = actor->count() > 0 ? opt->actor : opt->run;
     deploy::ActorModel model = actor->count() > 0

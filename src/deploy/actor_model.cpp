@@ -139,6 +139,10 @@ void validate_meta(const PolicyMeta& m, const std::string& source) {
         "must be in [0, " + std::to_string(kMaxScanLatency) + "] control periods, got " +
             std::to_string(g.scan_latency));
   }
+  if (!(g.odometry_tolerance >= 0 && g.odometry_tolerance <= 0.5)) {
+    bad(source, "meta/guard_odometry_tolerance",
+        "must be in [0, 0.5], got " + number(g.odometry_tolerance));
+  }
   const ChairModel& ch = m.chair;
   const std::pair<const char*, double> positive[] = {
       {"meta/chair_length", ch.length},        {"meta/chair_width", ch.width},
@@ -340,6 +344,8 @@ void save_actor(const std::string& path, const ActorModel& model) {
     const int64_t latency = m.guard.scan_latency;
     f.write("meta/guard_scan_latency", &latency, {});
   }
+  if (m.guard.odometry_tolerance != 0)  // likewise
+    f.write("meta/guard_odometry_tolerance", &m.guard.odometry_tolerance, {});
   f.write_string("meta/config_hash", m.config_hash);
   f.write_string("meta/git_revision", m.git_revision);
   f.set_attribute("", "format", kActorFormat);
@@ -464,6 +470,8 @@ ActorModel load_actor(const std::string& path) {
               std::to_string(latency));
     m.guard.scan_latency = static_cast<int>(latency);
   }
+  if (f.has("meta/guard_odometry_tolerance"))
+    m.guard.odometry_tolerance = f.read_double("meta/guard_odometry_tolerance");
   m.config_hash = f.read_string("meta/config_hash");
   m.git_revision = f.read_string("meta/git_revision");
   if (m.obs_layout.empty()) bad(path, "meta/obs_layout", "is empty");

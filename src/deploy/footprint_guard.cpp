@@ -16,6 +16,7 @@ constexpr double kCell = 0.01;               // m, de-duplication cell
 constexpr double kFloor = 0.01;              // m, but no command brings it closer than this
 constexpr double kTooClose = 0.001;         // m off the footprint, where a too-close return goes
 constexpr double kJoin = 0.15;  // m: neighbouring returns closer than this are one surface
+constexpr double kSubSpacing = 0.01;  // m, between the sub-points of an uncertain point
 constexpr double kSeeThrough = 0.05;         // m, a beam this much beyond a point clears it
 constexpr double kCornerTurn = 0.17;  // sine of the least turn (10 degrees) between two faces
 constexpr size_t kMaxPoints = 16384;         // points remembered at most (the newest kept)
@@ -98,6 +99,7 @@ FootprintGuard::FootprintGuard(const GuardSpec& spec, const ChairModel& chair,
       ctx_(context),
       motor_(chair, context.control_period / chair.motor_steps) {
   if (!enabled()) return;
+  odom_tol_ = spec_.odometry_tolerance;
   stride_ = std::max(1, static_cast<int>(std::floor(kPointSpacing * ctx_.beams / ctx_.fov)));
   // The farthest the prediction can take O: full speed for the horizon and the lag, then
   // braking at the acceleration limit.
@@ -161,14 +163,20 @@ void FootprintGuard::clear() {
   free_.clear();
   work_x_.clear();
   work_y_.clear();
+  sv_x_ = sv_y_ = sv_th_ = sw_x_ = sw_y_ = sw_th_ = 0;
+  map_s_.clear();
+  work_u_.clear();
+  work_now_.clear();
+  unc_x_.clear();
+  unc_y_.clear();
 }
 
-void FootprintGuard::keep(double x, double y, bool always) {
-  if (next_x_.size() >= kMaxPoints) return;
+bool FootprintGuard::keep(double x, double y, bool always) {
+  if (next_x_.size() >= kMaxPoints) return false;
   if (always) {  // the cell stays free for another point
     next_x_.push_back(x);
     next_y_.push_back(y);
-    return;
+    return true;
   }
   const int64_t i = static_cast<int64_t>(std::floor(x / kCell));
   const int64_t j = static_cast<int64_t>(std::floor(y / kCell));
@@ -183,16 +191,38 @@ void FootprintGuard::keep(double x, double y, bool always) {
   size_t h = ((static_cast<size_t>(block >> 40) << 6) | static_cast<size_t>((i & 7) << 3 | (j & 7))) &
              mask;
   while (table_[h].stamp == stamp_ && table_[h].key != key) h = (h + 1) & mask;
-  if (table_[h].stamp == stamp_) return;  // the cell has a (newer) point already
+  if (table_[h].stamp == stamp_) return false;  // the cell has a (newer) point already
   table_[h] = {key, stamp_};
   next_x_.push_back(x);
   next_y_.push_back(y);
+  return true;
+}
+
+void FootprintGuard::keep_sens(double svx, double svy, double swx, double swy) {
+  next_s_.push_back(svx);
+  next_s_.push_back(svy);
+  next_s_.push_back(swx);
+  next_s_.push_back(swy);
+}
+
+void FootprintGuard::sensitivity_step(double x0, double y0, double th0) {
+  // First order in the scale errors: a forward-speed error stretches the step (dx, dy); a
+  // rotational one stretches its turn and swings the step by half of it. Each step also turns
+  // the motion after it by the heading's own sensitivity.
+  const double dx = x_ - x0, dy = y_ - y0, dth = theta_ - th0;
+  sv_x_ += dx - sv_th_ * dy;
+  sv_y_ += dy + sv_th_ * dx;
+  sw_x_ += -(sw_th_ + dth / 2) * dy;
+  sw_y_ += (sw_th_ + dth / 2) * dx;
+  sw_th_ += dth;
 }
 
 void FootprintGuard::advance(double v, double omega) {
   const double period = ctx_.control_period;
   if (!has_command_) {
+    const double x0 = x_, y0 = y_, th0 = theta_;
     integrate((v_ + v) / 2, (omega_ + omega) / 2, period, &x_, &y_, &theta_);
+    if (odom_tol_ > 0) sensitivity_step(x0, y0, th0);
     return;
   }
   // Wheel speeds (rad/s) at the start, measured now, and their references (Eqs. 1-2).
@@ -217,8 +247,10 @@ void FootprintGuard::advance(double v, double omega) {
     right = respond(right, ref_right, motor_);
     const double share = static_cast<double>(k) / steps;
     const double l = left + share * fix_left, r = right + share * fix_right;
+    const double x0 = x_, y0 = y_, th0 = theta_;
     move((l + r) * radius / 2, (r - l) * radius / (2 * d), h, std::cos(theta_),
          std::sin(theta_), &x_, &y_, &theta_);
+    if (odom_tol_ > 0) sensitivity_step(x0, y0, th0);
   }
 }
 
@@ -267,6 +299,15 @@ void FootprintGuard::observe(const float* ranges, double v_chair, double omega_c
   ++stamp_;
   next_x_.clear();
   next_y_.clear();
+  next_s_.clear();
+  const bool tol = odom_tol_ > 0;
+  // A point of this scan, in the odometry frame: with a tolerance, its sensitivity is the
+  // scan pose's (that of the pose now, a period or two off at most, to first order).
+  auto keep_new = [&](double mx, double my, bool always = false) {
+    if (!keep(mx, my, always) || !tol) return;
+    keep_sens(sv_x_ - sv_th_ * (my - sy), sv_y_ + sv_th_ * (mx - sx),
+              sw_x_ - sw_th_ * (my - sy), sw_y_ + sw_th_ * (mx - sx));
+  };
   if (spec_.seen_only) {
     // Where the footprint stands is free; at a run's start, so is start_free around it.
     const double grow = starting ? spec_.start_free : 0.0;
@@ -304,7 +345,7 @@ void FootprintGuard::observe(const float* ranges, double v_chair, double omega_c
     const int pieces = static_cast<int>(std::ceil(std::hypot(x1 - x0, y1 - y0) / kCell));
     for (int j = 1; j < pieces; ++j) {
       const double qx = x0 + (x1 - x0) * j / pieces, qy = y0 + (y1 - y0) * j / pieces;
-      keep(sx + sc * qx - ss * qy, sy + ss * qx + sc * qy);
+      keep_new(sx + sc * qx - ss * qy, sy + ss * qx + sc * qy);
     }
   };
   for (int g = 0; g < groups; ++g) {
@@ -315,14 +356,14 @@ void FootprintGuard::observe(const float* ranges, double v_chair, double omega_c
       if (corner(g - 1, &cx, &cy)) {
         // Kept whatever else its cell holds: a point a few millimetres behind the tip would
         // otherwise stand for it.
-        keep(sx + sc * cx - ss * cy, sy + ss * cx + sc * cy, true);
+        keep_new(sx + sc * cx - ss * cy, sy + ss * cx + sc * cy, true);
         fill(group_x_[k - 1], group_y_[k - 1], cx, cy);
         fill(cx, cy, group_x_[k], group_y_[k]);
       } else {
         fill(group_x_[k - 1], group_y_[k - 1], group_x_[k], group_y_[k]);
       }
     }
-    keep(sx + sc * group_x_[k] - ss * group_y_[k], sy + ss * group_x_[k] + sc * group_y_[k]);
+    keep_new(sx + sc * group_x_[k] - ss * group_y_[k], sy + ss * group_x_[k] + sc * group_y_[k]);
   }
   // Then the remembered points this scan neither moved out of memory nor saw through.
   const double memory2 = spec_.memory * spec_.memory;
@@ -337,22 +378,36 @@ void FootprintGuard::observe(const float* ranges, double v_chair, double omega_c
     const double bx = sc * tx + ss * ty - chair_.lidar_x, by = -ss * tx + sc * ty - chair_.lidar_y;
     // Behind the LiDAR (bx <= 0) is outside a view of at most 180 degrees: no atan2 needed.
     const double bearing = bx > 0 || ctx_.fov > kPi ? std::atan2(by, bx) : kPi;
+    bool confirmed = false;
     if (std::abs(bearing) < ctx_.fov / 2) {
       const int beam = std::min(
           ctx_.beams - 1, static_cast<int>((bearing + ctx_.fov / 2) / ctx_.fov * ctx_.beams));
       // Seen through only by a return from beyond it: no return (+inf, range_max) or no data
       // (NaN) keeps it, since a missed return on the jamb reads the same as an open door.
       const float r = ranges[beam];
-      if (r < ctx_.range_max && r > std::hypot(bx, by) + kSeeThrough) continue;
+      const double dist = std::hypot(bx, by);
+      if (r < ctx_.range_max && r > dist + kSeeThrough) continue;
+      // A return at about its range confirms it: where it stands is this scan's, to within
+      // kSeeThrough, and nearer than the surface if off it (odometry tolerance).
+      confirmed = tol && r < ctx_.range_max && r >= dist - kSeeThrough;
     }
-    keep(map_x_[i], map_y_[i]);
+    if (confirmed) {
+      keep_new(map_x_[i], map_y_[i]);
+    } else if (keep(map_x_[i], map_y_[i]) && tol) {
+      keep_sens(map_s_[4 * i], map_s_[4 * i + 1], map_s_[4 * i + 2], map_s_[4 * i + 3]);
+    }
   }
   map_x_.swap(next_x_);
   map_y_.swap(next_y_);
+  map_s_.swap(next_s_);
 
   // The points within reach, in the current chair frame.
   work_x_.clear();
   work_y_.clear();
+  work_u_.clear();
+  work_now_.clear();
+  unc_x_.clear();
+  unc_y_.clear();
   const double reach2 = reach_ * reach_;
   for (size_t i = 0; i < map_x_.size(); ++i) {
     const double dx = map_x_[i] - x_, dy = map_y_[i] - y_;
@@ -360,6 +415,26 @@ void FootprintGuard::observe(const float* ranges, double v_chair, double omega_c
     if (lx * lx + ly * ly > reach2) continue;
     work_x_.push_back(static_cast<float>(lx));
     work_y_.push_back(static_cast<float>(ly));
+    if (!tol) continue;
+    // How far the point may be from where it is kept, per unit scale error: its own
+    // sensitivity less the pose's, in the chair frame. A forward-speed error moves it along
+    // a (mostly the way the chair drove, which leaves a jamb beside it where it is): the point
+    // stands for a segment of sub-points 1 cm apart; a rotational error is a disc around each.
+    const double* m = &map_s_[4 * i];
+    const double jvx = m[0] - sv_x_ + sv_th_ * dy, jvy = m[1] - sv_y_ - sv_th_ * dx;
+    const double jwx = m[2] - sw_x_ + sw_th_ * dy, jwy = m[3] - sw_y_ - sw_th_ * dx;
+    const double ax = odom_tol_ * (c * jvx + s * jvy), ay = odom_tol_ * (-s * jvx + c * jvy);
+    const double a = std::hypot(ax, ay), disc = odom_tol_ * std::hypot(jwx, jwy);
+    const int pieces = a < kSubSpacing / 4 ? 0 : static_cast<int>(std::ceil(2 * a / kSubSpacing));
+    const double r = disc + (pieces == 0 ? a : a / pieces);
+    for (int j = 0; j <= pieces; ++j) {
+      const double f = pieces == 0 ? 0.0 : -1.0 + 2.0 * j / pieces;
+      const double ux = lx + f * ax, uy = ly + f * ay;
+      unc_x_.push_back(static_cast<float>(ux));
+      unc_y_.push_back(static_cast<float>(uy));
+      work_u_.push_back(static_cast<float>(r));
+      work_now_.push_back(static_cast<float>(std::sqrt(outside2(ux, uy)) - r));
+    }
   }
 }
 
@@ -591,9 +666,52 @@ double FootprintGuard::needed_clearance() const {
   return std::min(spec_.margin, std::max(now / 2, std::min(now, kFloor)));
 }
 
+bool FootprintGuard::uncertain_passes(int n, double need) const {
+  // Each point keeps its uncertainty plus the clearance step 5 asks of all, or, if its own
+  // uncertain clearance is less already, step 5's rule on that: never come closer than now.
+  const size_t count = unc_x_.size();
+  work_t_.resize(count);
+  double t_max = 0;
+  for (size_t i = 0; i < count; ++i) {
+    const double now = work_now_[i];
+    const double own = now <= 0 ? now : std::min(spec_.margin, std::max(now / 2, std::min(now, kFloor)));
+    const double t = std::min(need, own) + work_u_[i];
+    work_t_[i] = static_cast<float>(t);
+    t_max = std::max(t_max, t);
+  }
+  if (t_max <= 0 || n == 0) return true;
+  const double pad = std::hypot(chair_.length / 2, chair_.width / 2) + t_max;
+  for (int k0 = 0; k0 < n; k0 += kClearanceChunk) {
+    const int k1 = std::min(n, k0 + kClearanceChunk);
+    trig(k1);
+    double lo_x = kInf, hi_x = -kInf, lo_y = kInf, hi_y = -kInf;
+    for (int k = k0; k < k1; ++k) {
+      const size_t q = static_cast<size_t>(k);
+      lo_x = std::min(lo_x, path_x_[q]);
+      hi_x = std::max(hi_x, path_x_[q]);
+      lo_y = std::min(lo_y, path_y_[q]);
+      hi_y = std::max(hi_y, path_y_[q]);
+    }
+    for (size_t i = 0; i < count; ++i) {
+      const double t = work_t_[i];
+      if (t <= 0) continue;
+      const double px = unc_x_[i], py = unc_y_[i];
+      if (px < lo_x - pad || px > hi_x + pad || py < lo_y - pad || py > hi_y + pad) continue;
+      const double t2 = t * t;
+      for (int k = k0; k < k1; ++k) {
+        const size_t q = static_cast<size_t>(k);
+        const double dx = px - path_x_[q], dy = py - path_y_[q];
+        if (outside2(path_c_[q] * dx + path_s_[q] * dy, -path_s_[q] * dx + path_c_[q] * dy) < t2)
+          return false;
+      }
+    }
+  }
+  return true;
+}
+
 bool FootprintGuard::passes(double v, double omega, double need, double x_limit) const {
   const int n = predict(v, omega);
-  if (clearance_along(n, need) < need) return false;
+  if (odom_tol_ > 0 ? !uncertain_passes(n, need) : clearance_along(n, need) < need) return false;
   return !spec_.seen_only || path_known_free(n, x_limit);
 }
 

@@ -34,6 +34,7 @@ deploy::GuardSpec parse_guard(io::MapReader& r, const sim::ChairSpec& chair) {
   g.seen_only = r.get<bool>("seen_only", g.seen_only);
   g.start_free = r.get_in<double>("start_free", g.start_free, 0.0, 2.0);
   g.scan_latency = r.get_in<int>("scan_latency", g.scan_latency, 0, deploy::kMaxScanLatency);
+  g.odometry_tolerance = r.get_in<double>("odometry_tolerance", g.odometry_tolerance, 0.0, 0.5);
   const double reverse = std::min(chair.v_max, chair.v_reverse);
   if (g.backup_after > 0 && g.backup_speed > reverse) {
     std::ostringstream msg;

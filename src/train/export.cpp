@@ -33,6 +33,11 @@ void apply(const DeployConfig& o, deploy::PolicyMeta* m) {
       throw InputError("--scan-latency: the actor has no footprint guard (give --guard)");
     m->guard.scan_latency = *o.scan_latency;
   }
+  if (o.odometry_tolerance) {
+    if (*o.odometry_tolerance > 0 && !(m->guard.horizon > 0))
+      throw InputError("--odometry-tolerance: the actor has no footprint guard (give --guard)");
+    m->guard.odometry_tolerance = *o.odometry_tolerance;
+  }
 }
 
 }  // namespace

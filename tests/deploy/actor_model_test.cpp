@@ -237,6 +237,29 @@ TEST_F(ActorModelTest, GuardAndChairRoundTripAndAreValidated) {
   EXPECT_NE(msg.find("meta/guard_margin: must be in [0, 1] m"), std::string::npos) << msg;
 }
 
+TEST_F(ActorModelTest, OdometryToleranceRoundTripsAndIsWrittenOnlyWhenSet) {
+  ActorModel m = model_;
+  m.meta.guard.horizon = 0.1;
+  const std::string off = file("tol0.h5");
+  save_actor(off, m);
+  EXPECT_FALSE(H5File::open_read(off).has("meta/guard_odometry_tolerance"));
+  EXPECT_EQ(load_actor(off).meta.guard.odometry_tolerance, 0.0);
+  m.meta.guard.odometry_tolerance = 0.05;
+  const std::string on = file("tol5.h5");
+  save_actor(on, m);
+  EXPECT_EQ(load_actor(on).meta.guard.odometry_tolerance, 0.05);
+  ActorModel bad = m;
+  bad.meta.guard.odometry_tolerance = 0.6;
+  EXPECT_NE(error_of([&] { validate_actor(bad, "m"); }).find("meta/guard_odometry_tolerance"),
+            std::string::npos);
+  const std::string msg = load_error(write_raw("badtol.h5", model_, [](H5File& f) {
+    const double tolerance = -0.1;
+    f.write("meta/guard_odometry_tolerance", &tolerance, {});
+  }));
+  EXPECT_NE(msg.find("meta/guard_odometry_tolerance: must be in [0, 0.5]"), std::string::npos)
+      << msg;
+}
+
 TEST_F(ActorModelTest, ResidualActionModeRoundTrips) {
   const std::string path = file("residual.h5");
   ActorModel m = model_;

@@ -660,3 +660,79 @@ TEST(FootprintGuard, PlacesAScanOfAKnownAgeBetweenTwoPoses) {
   EXPECT_NEAR(half.clearance_now(), 0.55, 2e-3);
   EXPECT_NEAR(reverted.clearance_now(), 0.60, 2e-3);  // placed at the current pose
 }
+
+namespace {
+
+// The true clearance (m) of the default footprint at (x, y, theta) from a segment: the least
+// distance of the segment's points (sampled every mm) outside the footprint.
+double true_clearance(const Segment& s, double x, double y, double theta) {
+  const ChairModel c;
+  const double len = std::hypot(s.x1 - s.x0, s.y1 - s.y0);
+  const int n = std::max(1, static_cast<int>(len / 0.001));
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= n; ++i) {
+    const double px = s.x0 + (s.x1 - s.x0) * i / n - x, py = s.y0 + (s.y1 - s.y0) * i / n - y;
+    const double lx = std::cos(theta) * px + std::sin(theta) * py;
+    const double ly = -std::sin(theta) * px + std::cos(theta) * py;
+    const double ex = std::max(std::abs(lx) - c.length / 2, 0.0);
+    const double ey = std::max(std::abs(ly) - c.width / 2, 0.0);
+    best = std::min(best, std::hypot(ex, ey));
+  }
+  return best;
+}
+
+// Drives a true chair past kSideWall and then asks to turn on the spot, through a guard whose
+// odometry measures the speeds `scale` times the true ones; the least true clearance (m).
+double side_wall_then_turn(double tolerance, double scale, double omega_user) {
+  GuardSpec spec;
+  spec.horizon = 0.1;
+  spec.margin = 0.03;
+  spec.odometry_tolerance = tolerance;
+  FootprintGuard g(spec, ChairModel{}, GuardContext{});
+  TrueChair chair;
+  double least = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 60; ++k) {
+    g.observe(scan_of(kSideWall, chair.x, chair.y, chair.theta).data(), scale * chair.v(),
+              scale * chair.omega());
+    double v = k < 30 ? 0.4 : 0.0, w = k < 30 ? 0.0 : omega_user;
+    g.apply(&v, &w, v, w);
+    chair.step(v, w);
+    least = std::min(least, true_clearance(kSideWall[0], chair.x, chair.y, chair.theta));
+  }
+  return least;
+}
+
+}  // namespace
+
+TEST(FootprintGuard, OdometryToleranceKeepsAWallTheOdometryMisplacesOff) {
+  // The chair drives 1.2 m past a wall 5 cm off its left side, then turns right on the spot,
+  // which swings its rear into the wall. With the speeds measured 5 % low the guard places the
+  // wall, out of the LiDAR's view by then, too far: the rear comes within 4 mm; 10 % low, it
+  // touches. Allowing for the error keeps the chair clear.
+  EXPECT_LT(side_wall_then_turn(0.0, 0.95, -0.8), 0.005);
+  EXPECT_GT(side_wall_then_turn(0.05, 0.95, -0.8), 0.015);
+  EXPECT_EQ(side_wall_then_turn(0.0, 0.90, -0.8), 0.0);
+  EXPECT_GT(side_wall_then_turn(0.1, 0.90, -0.8), 0.01);
+  // Exact odometry, either way round: never nearer with the tolerance than without.
+  for (double w : {-0.8, 0.8})
+    EXPECT_GE(side_wall_then_turn(0.05, 1.0, w), side_wall_then_turn(0.0, 1.0, w)) << w;
+}
+
+TEST(FootprintGuard, OdometryToleranceLetsTheChairDriveOnPastAWallBeside) {
+  // Along the way the chair drove, a scale error moves a remembered point along the wall, not
+  // toward the chair: driving straight on beside it is still let through.
+  GuardSpec spec;
+  spec.horizon = 0.3;
+  spec.margin = 0.05;
+  spec.odometry_tolerance = 0.05;
+  FootprintGuard g(spec, ChairModel{}, GuardContext{});
+  drive(g, kSideWall, 0.5, 25);
+  EXPECT_NEAR(g.clearance_now(), 0.05, 0.01);
+  double v = 0.5, w = 0.0;
+  EXPECT_FALSE(g.apply(&v, &w));
+  // Turning toward it is refused (or cut) as without the tolerance.
+  v = 0.5;
+  w = 1.0;
+  EXPECT_TRUE(g.apply(&v, &w));
+  EXPECT_LT(w, 1.0);
+}

@@ -103,6 +103,11 @@ struct GuardSpec {
   // the speeds given with it (the LiDAR's latency): its returns are placed where the chair was
   // then, by odometry. Default 0
   int scan_latency = 0;
+  // The odometry's scale error the guard allows for, in [0, 0.5] (0.05: the measured forward
+  // and rotational speeds within 5 % of the true ones): a remembered point is kept clear
+  // together with the region where such errors may have moved it since a return last
+  // confirmed it (docs/formats.md, "Odometry tolerance"). Default 0 (off)
+  double odometry_tolerance = 0.0;
 };
 
 // The longest scan latency (control periods) a guard compensates.
@@ -245,9 +250,16 @@ class FootprintGuard {
   double too_close(double bearing) const;
   // Moves the odometry pose over the last control period to the measured speeds (v, omega).
   void advance(double v, double omega);
+  // With an odometry tolerance: the pose's sensitivities after a step from (x0, y0, th0).
+  void sensitivity_step(double x0, double y0, double th0);
   // Adds an odometry-frame point to next_ unless its 1 cm cell has one already this step
-  // (`always`: whatever the cell holds, and without claiming it).
-  void keep(double x, double y, bool always = false);
+  // (`always`: whatever the cell holds, and without claiming it). With an odometry tolerance,
+  // (svx, svy, swx, swy) is the point's sensitivity to the odometry's scale errors (below).
+  bool keep(double x, double y, bool always = false);
+  void keep_sens(double svx, double svy, double swx, double swy);
+  // Whether the n poses predict() left keep every point's clearance: the point's own
+  // uncertainty (work_u_) plus `need`, or less for a point already nearer (odometry tolerance).
+  bool uncertain_passes(int n, double need) const;
   // Whether this scan's groups g and g + 1 both returned, less than kJoin apart (one surface).
   bool joined(int g) const;
   // Whether groups g and g + 1 (joined) straddle a convex corner pointing at the LiDAR: the
@@ -270,6 +282,15 @@ class FootprintGuard {
   std::vector<Slot> table_;  // the 1 cm de-duplication's hash table (open addressing)
   uint64_t stamp_ = 0;
   std::vector<float> work_x_, work_y_;  // points within reach, current chair frame
+  // Odometry tolerance kappa (m per m driven, rad per rad turned; 0: off): the pose's
+  // sensitivity to a scale error of the measured forward speed (sv: dx, dy, dtheta) and of the
+  // rotational speed (sw), each remembered point's (map_s_: svx, svy, swx, swy per point), and
+  // each point within reach's uncertainty (m, work_u_) and clearance now (m, work_now_).
+  double odom_tol_ = 0;
+  double sv_x_ = 0, sv_y_ = 0, sv_th_ = 0, sw_x_ = 0, sw_y_ = 0, sw_th_ = 0;
+  std::vector<double> map_s_, next_s_;
+  std::vector<float> unc_x_, unc_y_, work_u_, work_now_;  // the sub-points, chair frame
+  mutable std::vector<float> work_t_;  // uncertain_passes()' thresholds
   std::vector<double> group_x_, group_y_;  // this scan's return of each beam group, chair frame
   std::vector<char> group_ok_;             // whether the group returned
   // Prediction scratch (kMaxSamples each): the poses in the current chair frame (m, m, rad),

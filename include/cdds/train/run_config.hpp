@@ -70,6 +70,8 @@ struct DeployConfig {
   std::optional<std::pair<bool, double>> seen_only;
   // control periods (cdds export --scan-latency): the guard's scan_latency; default its own
   std::optional<int> scan_latency;
+  // (cdds export --odometry-tolerance): the guard's odometry_tolerance; default its own
+  std::optional<double> odometry_tolerance;
 };
 
 enum class EnvType { kWheelchair, kPendulum };
