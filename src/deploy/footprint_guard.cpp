@@ -581,6 +581,19 @@ void FootprintGuard::trig(int n) const {
   }
 }
 
+void FootprintGuard::path_box(int k0, int k1, double* lo_x, double* hi_x, double* lo_y,
+                              double* hi_y) const {
+  *lo_x = *lo_y = kInf;
+  *hi_x = *hi_y = -kInf;
+  for (int k = k0; k < k1; ++k) {
+    const size_t q = static_cast<size_t>(k);
+    *lo_x = std::min(*lo_x, path_x_[q]);
+    *hi_x = std::max(*hi_x, path_x_[q]);
+    *lo_y = std::min(*lo_y, path_y_[q]);
+    *hi_y = std::max(*hi_y, path_y_[q]);
+  }
+}
+
 double FootprintGuard::clearance_along(int n, double floor) const {
   if (work_x_.empty() || n == 0) return std::numeric_limits<double>::infinity();
   // With a floor, only points that can come within it of a footprint on a chunk of the path
@@ -592,14 +605,8 @@ double FootprintGuard::clearance_along(int n, double floor) const {
   for (int k0 = 0; k0 < n; k0 += chunk) {
     const int k1 = std::min(n, k0 + chunk);
     trig(k1);
-    double lo_x = kInf, hi_x = -kInf, lo_y = kInf, hi_y = -kInf;
-    for (int k = k0; k < k1; ++k) {
-      const size_t q = static_cast<size_t>(k);
-      lo_x = std::min(lo_x, path_x_[q]);
-      hi_x = std::max(hi_x, path_x_[q]);
-      lo_y = std::min(lo_y, path_y_[q]);
-      hi_y = std::max(hi_y, path_y_[q]);
-    }
+    double lo_x, hi_x, lo_y, hi_y;
+    path_box(k0, k1, &lo_x, &hi_x, &lo_y, &hi_y);
     for (size_t i = 0; i < work_x_.size(); ++i) {
       const double px = work_x_[i], py = work_y_[i];
       if (floor > 0 &&
@@ -684,14 +691,8 @@ bool FootprintGuard::uncertain_passes(int n, double need) const {
   for (int k0 = 0; k0 < n; k0 += kClearanceChunk) {
     const int k1 = std::min(n, k0 + kClearanceChunk);
     trig(k1);
-    double lo_x = kInf, hi_x = -kInf, lo_y = kInf, hi_y = -kInf;
-    for (int k = k0; k < k1; ++k) {
-      const size_t q = static_cast<size_t>(k);
-      lo_x = std::min(lo_x, path_x_[q]);
-      hi_x = std::max(hi_x, path_x_[q]);
-      lo_y = std::min(lo_y, path_y_[q]);
-      hi_y = std::max(hi_y, path_y_[q]);
-    }
+    double lo_x, hi_x, lo_y, hi_y;
+    path_box(k0, k1, &lo_x, &hi_x, &lo_y, &hi_y);
     for (size_t i = 0; i < count; ++i) {
       const double t = work_t_[i];
       if (t <= 0) continue;

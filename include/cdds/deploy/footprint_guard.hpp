@@ -223,6 +223,8 @@ class FootprintGuard {
   int predict(double v, double omega) const;
   // Makes path_c_, path_s_ valid for the first n poses of the last predict().
   void trig(int n) const;
+  // The bounding box (m, current chair frame) of O at poses k0 to k1 - 1 of the last predict().
+  void path_box(int k0, int k1, double* lo_x, double* hi_x, double* lo_y, double* hi_y) const;
 
   // apply()'s choice, without remembering it.
   bool choose(double* v, double* omega) const;
