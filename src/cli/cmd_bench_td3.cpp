@@ -20,6 +20,7 @@
 #include "cdds/env/pendulum.hpp"
 #include "cdds/train/run_config.hpp"
 #include "cdds/io/yaml_reader.hpp"
+#include "cdds/nn/ordered_gemm.hpp"
 #include "cdds/rl/trainer.hpp"
 #include "commands.hpp"
 
@@ -30,6 +31,7 @@ namespace {
 struct BenchTd3Options {
   std::string preset = "paper";  // network preset: paper | small; default paper
   std::vector<int> hidden;       // hidden layers of actor and critics, replacing the preset's
+  std::string products = "eigen";  // networks.products: eigen | ordered; default eigen
   int obs_dim = 25;              // observation size; default 25 (21 bins + 4 speeds)
   int batch = 256;               // batch size; default 256
   int iters = 100;               // timed iterations per run; default 100
@@ -64,6 +66,8 @@ double sgemm_gflops(int n, int threads) {
 
 rl::NetworksConfig bench_networks(const BenchTd3Options& o, int act_dim) {
   rl::NetworksConfig nets = rl::network_preset(o.preset, o.obs_dim, act_dim);
+  nn::parse_products(o.products, nets.actor.products);
+  nets.critic.products = nets.actor.products;
   if (o.hidden.empty()) return nets;
   // As a `networks:` section with both hidden lists replaced, so that the layers are built (and
   // the critic's action input placed) exactly as a training config would build them.
@@ -76,6 +80,7 @@ rl::NetworksConfig bench_networks(const BenchTd3Options& o, int act_dim) {
   doc.apply_override("preset=" + o.preset);
   doc.apply_override("actor.hidden=[" + list + "]");
   doc.apply_override("critic.hidden=[" + list + "]");
+  doc.apply_override("products=" + o.products);
   io::MapReader root(doc, doc.root(), "");
   return rl::parse_networks(root, o.obs_dim, act_dim);
 }
@@ -109,6 +114,8 @@ void run_bench_td3(const BenchTd3Options& o) {
               threads, o.runs, o.iters);
   std::printf("  actor  %s\n  critic %s (x2)\n", nets.actor.describe().c_str(),
               nets.critic.describe().c_str());
+  std::printf("  products %s%s\n", o.products.c_str(),
+              o.products == "ordered" ? (std::string(" on ") + nn::ordered_gemm_isa()).c_str() : "");
   std::printf("  %.3f GFLOP per iteration (critic step every iteration, actor step every %d)\n",
               flop_per_iter / 1e9, cfg.policy_delay);
   std::vector<double> rates;
@@ -230,6 +237,9 @@ void register_bench_td3(CLI::App& bench) {
       ->delimiter(',');
   c->add_option("--obs-dim", o->obs_dim, "Observation size")
       ->check(CLI::Range(1, 65536))
+      ->capture_default_str();
+  c->add_option("--products", o->products, "How the products are summed (networks.products)")
+      ->check(CLI::IsMember({"eigen", "ordered"}))
       ->capture_default_str();
   c->add_flag("--profile", o->profile, "Per-phase time of an iteration");
   c->add_option("--peak-n", o->peak_n, "Size of the sgemm measuring the fp32 peak (0 = none)")

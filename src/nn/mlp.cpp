@@ -1,8 +1,43 @@
 #include "cdds/nn/mlp.hpp"
 
 #include <cmath>
+#include <type_traits>
+
+#include "cdds/nn/ordered_gemm.hpp"
 
 namespace cdds::nn {
+
+namespace {
+
+// The layers' products in the fixed order of nn::ordered_gemm (float networks with
+// Products::kOrdered); the callers use Eigen's otherwise.
+template <class S>
+constexpr bool kCanOrder = std::is_same_v<S, float>;
+
+// C (m x x.cols()) = or += A (m x x.rows()) x.
+template <class S, class M>
+void ordered_times(const S* a, int m, const M& x, S* c, bool accumulate) {
+  if constexpr (kCanOrder<S>)
+    ordered_gemm(m, int(x.cols()), int(x.rows()), a, m, x.data(), 1, x.rows(), c, m, accumulate);
+}
+
+// C (d.rows() x x.rows()) = d x^T: a weight gradient, summed over the batch.
+template <class S, class M>
+void ordered_times_transposed(const M& d, const M& x, S* c) {
+  if constexpr (kCanOrder<S>)
+    ordered_gemm(int(d.rows()), int(x.rows()), int(d.cols()), d.data(), int(d.rows()), x.data(),
+                 x.rows(), 1, c, int(d.rows()), false);
+}
+
+// out (cols x d.cols()) = A^T d, A (rows x cols): a gradient through a layer.
+template <class S, class M>
+void ordered_transposed_times(const S* a, int rows, int cols, const M& d, M& out) {
+  if constexpr (kCanOrder<S>)
+    ordered_gemm_at(cols, int(d.cols()), rows, a, rows, d.data(), 1, d.rows(), out.data(), cols,
+                    false);
+}
+
+}  // namespace
 
 template <class S>
 MlpT<S>::MlpT(const MlpSpec& spec) : spec_(spec) {
@@ -56,15 +91,21 @@ template <class S>
 const typename MlpT<S>::Matrix& MlpT<S>::forward(const Matrix& x, const Matrix* side,
                                                 MlpCacheT<S>& cache) const {
   const int n_layers = num_layers();
+  const bool ordered = kCanOrder<S> && spec_.products == Products::kOrdered;
   cache.h.resize(n_layers);
   const Eigen::Index batch = x.cols();
   for (int i = 0; i < n_layers; ++i) {
     const Matrix& in = i == 0 ? x : cache.h[i - 1];
     Matrix& h = cache.h[i];
     h.resize(spec_.sizes[i + 1], batch);
-    h.noalias() = weight(i) * in;
-    if (side != nullptr && spec_.side_dim > 0 && i == spec_.side_layer)
-      h.noalias() += side_weight() * (*side);
+    const bool side_here = side != nullptr && spec_.side_dim > 0 && i == spec_.side_layer;
+    if (ordered) {
+      ordered_times(params_.data() + off_[i].w, spec_.sizes[i + 1], in, h.data(), false);
+      if (side_here) ordered_times(params_.data() + side_off_, spec_.sizes[i + 1], *side, h.data(), true);
+    } else {
+      h.noalias() = weight(i) * in;
+      if (side_here) h.noalias() += side_weight() * (*side);
+    }
     switch (spec_.activations[i]) {  // the bias and the activation in one pass over h
       case Activation::kIdentity: h.colwise() += bias(i); break;
       case Activation::kRelu: h = (h.colwise() + bias(i)).cwiseMax(S(0)); break;
@@ -86,6 +127,7 @@ void MlpT<S>::backward(const Matrix& x, const Matrix* side, const Matrix& dout,
   int lowest = n_layers - 1;
   if (param_grads || dx != nullptr) lowest = 0;
   else if (dside != nullptr && has_side) lowest = spec_.side_layer;
+  const bool ordered = kCanOrder<S> && spec_.products == Products::kOrdered;
   cache.d.resize(n_layers);
   cache.g.resize(n_layers);
   const Eigen::Index batch = x.cols();
@@ -101,25 +143,28 @@ void MlpT<S>::backward(const Matrix& x, const Matrix* side, const Matrix& dout,
     }
     const Matrix& in = i == 0 ? x : cache.h[i - 1];
     const bool side_here = has_side && i == spec_.side_layer;
+    const int out = spec_.sizes[i + 1];
     if (param_grads) {
-      MatrixMap(g_base + off_[i].w, spec_.sizes[i + 1], spec_.sizes[i]).noalias() =
-          d * in.transpose();
-      VectorMap(g_base + off_[i].b, spec_.sizes[i + 1]).noalias() = d.rowwise().sum();
-      if (side_here)
-        MatrixMap(g_base + side_off_, spec_.sizes[i + 1], spec_.side_dim).noalias() =
-            d * side->transpose();
+      if (ordered) {
+        ordered_times_transposed<S>(d, in, g_base + off_[i].w);
+        if (side_here) ordered_times_transposed<S>(d, *side, g_base + side_off_);
+      } else {
+        MatrixMap(g_base + off_[i].w, out, spec_.sizes[i]).noalias() = d * in.transpose();
+        if (side_here)
+          MatrixMap(g_base + side_off_, out, spec_.side_dim).noalias() = d * side->transpose();
+      }
+      VectorMap(g_base + off_[i].b, out).noalias() = d.rowwise().sum();
     }
     if (side_here && dside != nullptr) {
       dside->resize(spec_.side_dim, batch);
-      dside->noalias() = side_weight().transpose() * d;
+      if (ordered) ordered_transposed_times(params_.data() + side_off_, out, spec_.side_dim, d, *dside);
+      else dside->noalias() = side_weight().transpose() * d;
     }
-    if (i > lowest) {
-      Matrix& g = cache.g[i - 1];
-      g.resize(spec_.sizes[i], batch);
-      g.noalias() = weight(i).transpose() * d;
-    } else if (i == 0 && dx != nullptr) {
-      dx->resize(spec_.sizes[0], batch);
-      dx->noalias() = weight(0).transpose() * d;
+    Matrix* through = i > lowest ? &cache.g[i - 1] : (i == 0 ? dx : nullptr);
+    if (through != nullptr) {  // the gradient w.r.t. this layer's input
+      through->resize(spec_.sizes[i], batch);
+      if (ordered) ordered_transposed_times(params_.data() + off_[i].w, out, spec_.sizes[i], d, *through);
+      else through->noalias() = weight(i).transpose() * d;
     }
   }
 }

@@ -21,6 +21,17 @@ bool parse_activation(const std::string& name, Activation& out) {
   return true;
 }
 
+const char* products_name(Products p) {
+  return p == Products::kOrdered ? "ordered" : "eigen";
+}
+
+bool parse_products(const std::string& name, Products& out) {
+  if (name == "eigen") out = Products::kEigen;
+  else if (name == "ordered") out = Products::kOrdered;
+  else return false;
+  return true;
+}
+
 void MlpSpec::check() const {
   if (sizes.size() < 2) throw std::invalid_argument("MlpSpec: needs at least two sizes");
   for (int s : sizes)

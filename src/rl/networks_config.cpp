@@ -98,6 +98,9 @@ NetworksConfig parse_networks(io::MapReader& r, int obs_dim, int act_dim) {
   const nn::Init qinit = read_init(q, c.critic.init);
   q.finish();
   c.critic = critic_spec(obs_dim, act_dim, qh, qact, layer, separate, qinit);
+  nn::Products products = nn::Products::kEigen;
+  nn::parse_products(r.get_choice("products", "eigen", {"eigen", "ordered"}), products);
+  c.actor.products = c.critic.products = products;
   r.finish();
   return c;
 }

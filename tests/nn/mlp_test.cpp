@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 using cdds::Rng;
 using cdds::nn::Activation;
@@ -208,4 +209,71 @@ TEST(MlpForward, MatchesAHandComputation) {
   const auto& y = net.forward(x, nullptr, c);
   // Hidden: relu(1 - 1 + 0.1, 0.5 + 0.5 - 0.2) = (0.1, 0.8); out: tanh(0.2 - 0.8 + 0.3).
   EXPECT_NEAR(y(0, 0), std::tanh(-0.3f), 1e-6f);
+}
+
+namespace {
+
+// One forward and full backward of a float network; returns [output; grads; dx; dside].
+Eigen::VectorXf float_pass(const MlpSpec& spec, const Eigen::MatrixXf& x, const Eigen::MatrixXf& side,
+                           const Eigen::MatrixXf& r) {
+  Rng rng(9);
+  MlpT<float> net(spec);
+  net.init(rng);
+  cdds::nn::MlpCache cache;
+  const Eigen::MatrixXf y = net.forward(x, &side, cache);
+  Eigen::MatrixXf dx, dside;
+  net.backward(x, &side, r, cache, true, &dside, &dx);
+  Eigen::VectorXf all(y.size() + net.grads().size() + dx.size() + dside.size());
+  all << Eigen::Map<const Eigen::VectorXf>(y.data(), y.size()), net.grads(),
+      Eigen::Map<const Eigen::VectorXf>(dx.data(), dx.size()),
+      Eigen::Map<const Eigen::VectorXf>(dside.data(), dside.size());
+  return all;
+}
+
+}  // namespace
+
+TEST(MlpProducts, OrderedProductsComputeWhatEigensDo) {
+  // A critic with its action at the second layer (the paper's) and one at the first, each
+  // with widths off the vector sizes: the ordered pass agrees with Eigen's to float rounding.
+  for (const int side_layer : {0, 1}) {
+    MlpSpec spec = make({7, 37, 19, 1}, {Activation::kRelu, Activation::kTanh, Activation::kIdentity},
+                        2, side_layer);
+    Rng rng(4);
+    const Eigen::MatrixXf x = random_matrix(rng, 7, 45).cast<float>();
+    const Eigen::MatrixXf side = random_matrix(rng, 2, 45).cast<float>();
+    const Eigen::MatrixXf r = random_matrix(rng, 1, 45).cast<float>();
+    const Eigen::VectorXf eigen = float_pass(spec, x, side, r);
+    spec.products = cdds::nn::Products::kOrdered;
+    const Eigen::VectorXf ordered = float_pass(spec, x, side, r);
+    ASSERT_EQ(eigen.size(), ordered.size());
+    EXPECT_LT((eigen - ordered).norm(), 1e-5f * eigen.norm()) << side_layer;
+    EXPECT_NE(eigen, ordered);  // and it is another sum: not one bit of difference is unlikely
+  }
+}
+
+TEST(MlpProducts, AnOrderedForwardOfSomeColumnsGivesTheirBitsOfTheWhole) {
+  // Each column is summed on its own, so a batch can be cut anywhere (threads, halves) without
+  // changing a bit of the forward pass.
+  MlpSpec spec = make({25, 128, 128, 2}, {Activation::kRelu, Activation::kRelu, Activation::kTanh});
+  spec.products = cdds::nn::Products::kOrdered;
+  Rng rng(2);
+  MlpT<float> net(spec);
+  net.init(rng);
+  const Eigen::MatrixXf x = random_matrix(rng, 25, 128).cast<float>();
+  cdds::nn::MlpCache whole, part;
+  const Eigen::MatrixXf y = net.forward(x, nullptr, whole);
+  for (const int begin : {0, 1, 37, 127}) {
+    const Eigen::MatrixXf xs = x.middleCols(begin, 128 - begin);
+    const Eigen::MatrixXf ys = net.forward(xs, nullptr, part);
+    EXPECT_EQ(std::memcmp(ys.data(), y.data() + 2 * begin, sizeof(float) * ys.size()), 0) << begin;
+  }
+}
+
+TEST(MlpProducts, NamesRoundTrip) {
+  cdds::nn::Products p = cdds::nn::Products::kEigen;
+  EXPECT_TRUE(cdds::nn::parse_products("ordered", p));
+  EXPECT_EQ(p, cdds::nn::Products::kOrdered);
+  EXPECT_STREQ(cdds::nn::products_name(p), "ordered");
+  EXPECT_FALSE(cdds::nn::parse_products("blas", p));
+  EXPECT_EQ(p, cdds::nn::Products::kOrdered);
 }

@@ -280,12 +280,14 @@ TEST(Td3, IterationMacsCountsEveryProduct) {
 TEST(Td3, TwoThreadsGiveTheSameWeightsAsOne) {
   // Every product in update() is single-threaded and each network stays on one thread, so the
   // twin-critic parallelism does not change a single bit; with gradient clipping on too (it
-  // runs inside the actor step's parallel section).
-  auto run = [](int threads, double max_grad_norm) {
+  // runs inside the actor step's parallel section), and with both ways of summing products.
+  auto run = [](int threads, double max_grad_norm, cdds::nn::Products products) {
     Eigen::setNbThreads(threads);
     Td3Config cfg;
     cfg.max_grad_norm = max_grad_norm;
-    Td3 td3(cfg, tiny_nets(4, 2, 1), 4, 2, 17);
+    NetworksConfig nets = tiny_nets(4, 2, 1);
+    nets.actor.products = nets.critic.products = products;
+    Td3 td3(cfg, nets, 4, 2, 17);
     Rng rng(5);
     const Batch b = random_batch(rng, 4, 2, 64);
     for (int u = 0; u < 6; ++u) td3.update(b);
@@ -294,12 +296,15 @@ TEST(Td3, TwoThreadsGiveTheSameWeightsAsOne) {
     all << td3.actor().params(), td3.critic2().params();
     return all;
   };
-  for (const double clip : {0.0, 0.05}) {
-    const Eigen::VectorXf one = run(1, clip), two = run(2, clip);
-    Eigen::setNbThreads(1);
-    EXPECT_EQ(std::memcmp(one.data(), two.data(), sizeof(float) * one.size()), 0) << clip;
-  }
-  // The clipping binds at 0.05: it changes the weights.
-  EXPECT_NE(run(1, 0.0), run(1, 0.05));
+  for (const auto products : {cdds::nn::Products::kEigen, cdds::nn::Products::kOrdered})
+    for (const double clip : {0.0, 0.05}) {
+      const Eigen::VectorXf one = run(1, clip, products), two = run(2, clip, products);
+      Eigen::setNbThreads(1);
+      EXPECT_EQ(std::memcmp(one.data(), two.data(), sizeof(float) * one.size()), 0) << clip;
+    }
+  // The clipping binds at 0.05: it changes the weights; the ordered sums are other sums.
+  const auto eigen = cdds::nn::Products::kEigen;
+  EXPECT_NE(run(1, 0.0, eigen), run(1, 0.05, eigen));
+  EXPECT_NE(run(1, 0.0, eigen), run(1, 0.0, cdds::nn::Products::kOrdered));
   Eigen::setNbThreads(1);
 }

@@ -22,6 +22,20 @@ enum class Init {
   kXavierUniform,  // W uniform in +-sqrt(6/(fan_in+fan_out)), b = 0
 };
 
+// How the layers' matrix products are summed (nn/ordered_gemm.hpp). Both give the same
+// network up to rounding; trained weights differ between them.
+enum class Products {
+  kEigen,    // Eigen's blocked products: the sums' order, and so the bits, follow the build's
+             // instruction set (the default: it reproduces every run made before kOrdered)
+  kOrdered,  // each output summed in one order: the same bits on AVX2, AVX-512 and without
+             // either; AVX-512 is used where the CPU has it (about twice Eigen's AVX2 speed)
+};
+
+// "eigen", "ordered" (the names used in YAML).
+const char* products_name(Products p);
+// The products called `name`; false if there are none.
+bool parse_products(const std::string& name, Products& out);
+
 struct MlpSpec {
   // Widths, input first and output last: {25, 800, 600, 400, 400, 2}. At least two entries;
   // no default.
@@ -40,6 +54,8 @@ struct MlpSpec {
   bool side_separate = false;
   // Weight initialisation. Default kTorchDefault.
   Init init = Init::kTorchDefault;
+  // How the products are summed (float networks; double ones always use Eigen's). Default kEigen.
+  Products products = Products::kEigen;
 
   int num_layers() const { return static_cast<int>(sizes.size()) - 1; }
   int input_dim() const { return sizes.front(); }

@@ -9,6 +9,7 @@
 //
 //   networks:
 //     preset: small            # paper | small (default small)
+//     products: eigen          # eigen | ordered (default eigen; nn::Products)
 //     actor:  {hidden: [256, 256], activation: relu, init: torch}
 //     critic: {hidden: [256, 256], activation: relu, action_layer: 0,
 //              action_input: concat, init: torch}

@@ -1,0 +1,185 @@
+#include "cdds/nn/ordered_gemm.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <initializer_list>
+#include <vector>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define CDDS_ORDERED_GEMM_X86 1
+#endif
+// The tiles' loops over registers, unrolled so that the accumulators stay in registers.
+#define CDDS_UNROLL _Pragma("GCC unroll 16")
+
+namespace cdds::nn {
+
+namespace {
+
+// The definition of the order: what every vector path must reproduce bit for bit.
+void gemm_portable(int m, int n, int k, const float* a, int lda, const float* b,
+                   std::ptrdiff_t b_row, std::ptrdiff_t b_col, float* c, int ldc, bool accumulate) {
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < m; ++i) {
+      float s = accumulate ? c[std::ptrdiff_t(j) * ldc + i] : 0.0f;
+      for (int kk = 0; kk < k; ++kk)
+        s = std::fma(a[std::ptrdiff_t(kk) * lda + i], b[kk * b_row + j * b_col], s);
+      c[std::ptrdiff_t(j) * ldc + i] = s;
+    }
+}
+
+// at (cols x rows, leading dimension ldt) = the transpose of a (rows x cols, lda).
+void transpose_portable(const float* a, int rows, int cols, int lda, float* at, int ldt) {
+  for (int c = 0; c < cols; ++c)
+    for (int r = 0; r < rows; ++r) at[c + std::ptrdiff_t(r) * ldt] = a[r + std::ptrdiff_t(c) * lda];
+}
+
+}  // namespace
+
+#ifdef CDDS_ORDERED_GEMM_X86
+#pragma GCC push_options
+#pragma GCC target("avx512f")
+namespace avx512 {
+struct V {
+  using Reg = __m512;
+  static constexpr int kW = 16;
+  static __mmask16 mask(int n) { return static_cast<__mmask16>((1u << n) - 1u); }
+  static Reg zero() { return _mm512_setzero_ps(); }
+  static Reg load(const float* p) { return _mm512_loadu_ps(p); }
+  static Reg load_n(const float* p, int n) { return _mm512_maskz_loadu_ps(mask(n), p); }
+  static void store(float* p, Reg x) { _mm512_storeu_ps(p, x); }
+  static void store_n(float* p, Reg x, int n) { _mm512_mask_storeu_ps(p, mask(n), x); }
+  static Reg broadcast(const float* p) { return _mm512_set1_ps(*p); }
+  static Reg fma(Reg x, Reg y, Reg acc) { return _mm512_fmadd_ps(x, y, acc); }
+};
+// 4 x 6 accumulators, 4 vectors of A and a broadcast: 29 of the 32 registers (the fastest of
+// 2x8, 2x12, 3x8, 4x4 and 4x6 at 128 x 64 x 128, 199 GFLOP/s on one core of an AMD EPYC); a
+// block of at most 16 rows takes 16 columns at a time.
+constexpr int kNV = 4, kNR = 6, kNR1 = 16;
+#include "ordered_gemm_tiles.inc"
+}  // namespace avx512
+#pragma GCC pop_options
+
+#pragma GCC push_options
+#pragma GCC target("avx2,fma")
+namespace avx2 {
+struct V {
+  using Reg = __m256;
+  static constexpr int kW = 8;
+  static __m256i mask(int n) {
+    return _mm256_cmpgt_epi32(_mm256_set1_epi32(n), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+  }
+  static Reg zero() { return _mm256_setzero_ps(); }
+  static Reg load(const float* p) { return _mm256_loadu_ps(p); }
+  static Reg load_n(const float* p, int n) { return _mm256_maskload_ps(p, mask(n)); }
+  static void store(float* p, Reg x) { _mm256_storeu_ps(p, x); }
+  static void store_n(float* p, Reg x, int n) { _mm256_maskstore_ps(p, mask(n), x); }
+  static Reg broadcast(const float* p) { return _mm256_set1_ps(*p); }
+  static Reg fma(Reg x, Reg y, Reg acc) { return _mm256_fmadd_ps(x, y, acc); }
+};
+// 3 x 4 accumulators, 3 vectors of A and a broadcast: the 16 registers.
+constexpr int kNV = 3, kNR = 4, kNR1 = 8;
+#include "ordered_gemm_tiles.inc"
+
+// As transpose_portable, 8 x 8 blocks in registers.
+void transpose(const float* a, int rows, int cols, int lda, float* at, int ldt) {
+  int c0 = 0;
+  for (; c0 + 8 <= cols; c0 += 8) {
+    int r0 = 0;
+    for (; r0 + 8 <= rows; r0 += 8) {
+      __m256 x[8], y[8];
+      for (int i = 0; i < 8; ++i) x[i] = _mm256_loadu_ps(a + r0 + std::ptrdiff_t(c0 + i) * lda);
+      for (int i = 0; i < 8; i += 2) {
+        y[i] = _mm256_unpacklo_ps(x[i], x[i + 1]);
+        y[i + 1] = _mm256_unpackhi_ps(x[i], x[i + 1]);
+      }
+      for (int i = 0; i < 8; i += 4) {
+        x[i] = _mm256_shuffle_ps(y[i], y[i + 2], 0x44);
+        x[i + 1] = _mm256_shuffle_ps(y[i], y[i + 2], 0xEE);
+        x[i + 2] = _mm256_shuffle_ps(y[i + 1], y[i + 3], 0x44);
+        x[i + 3] = _mm256_shuffle_ps(y[i + 1], y[i + 3], 0xEE);
+      }
+      for (int i = 0; i < 4; ++i) {
+        y[i] = _mm256_permute2f128_ps(x[i], x[i + 4], 0x20);
+        y[i + 4] = _mm256_permute2f128_ps(x[i], x[i + 4], 0x31);
+      }
+      for (int i = 0; i < 8; ++i) _mm256_storeu_ps(at + c0 + std::ptrdiff_t(r0 + i) * ldt, y[i]);
+    }
+    transpose_portable(a + r0 + std::ptrdiff_t(c0) * lda, rows - r0, 8, lda,
+                       at + std::ptrdiff_t(r0) * ldt + c0, ldt);
+  }
+  transpose_portable(a + std::ptrdiff_t(c0) * lda, rows, cols - c0, lda, at + c0, ldt);
+}
+}  // namespace avx2
+#pragma GCC pop_options
+#endif
+
+namespace {
+
+using GemmFn = void (*)(int, int, int, const float*, int, const float*, std::ptrdiff_t,
+                        std::ptrdiff_t, float*, int, bool);
+
+GemmFn path(const char* isa) {
+  if (std::strcmp(isa, "portable") == 0) return gemm_portable;
+#ifdef CDDS_ORDERED_GEMM_X86
+  __builtin_cpu_init();
+  if (std::strcmp(isa, "avx512") == 0 && __builtin_cpu_supports("avx512f")) return avx512::gemm;
+  if (std::strcmp(isa, "avx2") == 0 && __builtin_cpu_supports("avx2") &&
+      __builtin_cpu_supports("fma"))
+    return avx2::gemm;
+#endif
+  return nullptr;
+}
+
+const char* best_isa() {
+  for (const char* isa : {"avx512", "avx2"})
+    if (path(isa) != nullptr) return isa;
+  return "portable";
+}
+
+// Chosen on first use (not at static initialisation, whose order across files is unspecified).
+const char* chosen_isa() {
+  static const char* const isa = best_isa();
+  return isa;
+}
+GemmFn chosen() {
+  static const GemmFn f = path(chosen_isa());
+  return f;
+}
+
+}  // namespace
+
+void ordered_gemm(int m, int n, int k, const float* a, int lda, const float* b,
+                  std::ptrdiff_t b_row, std::ptrdiff_t b_col, float* c, int ldc, bool accumulate) {
+  chosen()(m, n, k, a, lda, b, b_row, b_col, c, ldc, accumulate);
+}
+
+void ordered_gemm_at(int m, int n, int k, const float* a, int lda, const float* b,
+                     std::ptrdiff_t b_row, std::ptrdiff_t b_col, float* c, int ldc,
+                     bool accumulate) {
+  // A leading dimension of 8 more than a multiple of 16: rows 2 KiB apart and more would
+  // otherwise alias in the store buffer (a 128 x 128 transpose took 5.6 instead of 1.2 us).
+  const int ldt = (m + 15) / 16 * 16 + 8;
+  thread_local std::vector<float> at;
+  if (at.size() < std::size_t(ldt) * std::size_t(k)) at.resize(std::size_t(ldt) * k);
+#ifdef CDDS_ORDERED_GEMM_X86
+  if (chosen() != gemm_portable) avx2::transpose(a, k, m, lda, at.data(), ldt);
+  else transpose_portable(a, k, m, lda, at.data(), ldt);
+#else
+  transpose_portable(a, k, m, lda, at.data(), ldt);
+#endif
+  chosen()(m, n, k, at.data(), ldt, b, b_row, b_col, c, ldc, accumulate);
+}
+
+const char* ordered_gemm_isa() { return chosen_isa(); }
+
+bool ordered_gemm_on(const char* isa, int m, int n, int k, const float* a, int lda, const float* b,
+                     std::ptrdiff_t b_row, std::ptrdiff_t b_col, float* c, int ldc,
+                     bool accumulate) {
+  const GemmFn f = path(isa);
+  if (f == nullptr) return false;
+  f(m, n, k, a, lda, b, b_row, b_col, c, ldc, accumulate);
+  return true;
+}
+
+}  // namespace cdds::nn

@@ -1,0 +1,82 @@
+// The tiles of ordered_gemm for one instruction set, included by ordered_gemm.cpp inside a
+// `#pragma GCC target` region and a namespace that defines V (the vector type Reg, its width kW
+// and load / load_n (the first n lanes, the others 0) / store / store_n / zero / broadcast /
+// fma) and the tile shape: kNV vectors of rows by kNR columns, kNR1 columns for one vector.
+// A tile's NV x NR outputs stay in registers over the whole k.
+
+// Rows [0, rows) and columns [0, NR) of C; the last vector holds rows - (NV - 1) * kW lanes
+// when kPartial.
+template <int NV, int NR, bool kPartial>
+void tile(int rows, int k, const float* a, int lda, const float* b, std::ptrdiff_t b_row,
+          std::ptrdiff_t b_col, float* c, int ldc, bool accumulate) {
+  const int last = kPartial ? rows - (NV - 1) * V::kW : V::kW;
+  typename V::Reg acc[NV][NR];
+  CDDS_UNROLL for (int j = 0; j < NR; ++j)
+    CDDS_UNROLL for (int v = 0; v < NV; ++v) {
+      const float* cj = c + std::ptrdiff_t(j) * ldc + v * V::kW;
+      if (!accumulate) acc[v][j] = V::zero();
+      else acc[v][j] = (kPartial && v == NV - 1) ? V::load_n(cj, last) : V::load(cj);
+    }
+  for (int kk = 0; kk < k; ++kk) {
+    const float* ak = a + std::ptrdiff_t(kk) * lda;
+    typename V::Reg av[NV];
+    CDDS_UNROLL for (int v = 0; v < NV; ++v)
+      av[v] = (kPartial && v == NV - 1) ? V::load_n(ak + v * V::kW, last) : V::load(ak + v * V::kW);
+    const float* bk = b + kk * b_row;
+    CDDS_UNROLL for (int j = 0; j < NR; ++j) {
+      const typename V::Reg bj = V::broadcast(bk + j * b_col);
+      CDDS_UNROLL for (int v = 0; v < NV; ++v) acc[v][j] = V::fma(av[v], bj, acc[v][j]);
+    }
+  }
+  CDDS_UNROLL for (int j = 0; j < NR; ++j)
+    CDDS_UNROLL for (int v = 0; v < NV; ++v) {
+      float* cj = c + std::ptrdiff_t(j) * ldc + v * V::kW;
+      if (kPartial && v == NV - 1) V::store_n(cj, acc[v][j], last);
+      else V::store(cj, acc[v][j]);
+    }
+}
+
+// The last r < NR columns of a row block: one tile of R == r columns.
+template <int NV, int R, bool kPartial>
+void last_columns(int r, int rows, int k, const float* a, int lda, const float* b,
+                  std::ptrdiff_t b_row, std::ptrdiff_t b_col, float* c, int ldc, bool accumulate) {
+  if constexpr (R > 0) {
+    if (r == R) tile<NV, R, kPartial>(rows, k, a, lda, b, b_row, b_col, c, ldc, accumulate);
+    else last_columns<NV, R - 1, kPartial>(r, rows, k, a, lda, b, b_row, b_col, c, ldc, accumulate);
+  }
+}
+
+// The columns [0, n) of one row block, NR at a time, then the rest.
+template <int NV, int NR, bool kPartial>
+void row_block(int rows, int n, int k, const float* a, int lda, const float* b,
+               std::ptrdiff_t b_row, std::ptrdiff_t b_col, float* c, int ldc, bool accumulate) {
+  int j = 0;
+  for (; j + NR <= n; j += NR)
+    tile<NV, NR, kPartial>(rows, k, a, lda, b + j * b_col, b_row, b_col,
+                           c + std::ptrdiff_t(j) * ldc, ldc, accumulate);
+  last_columns<NV, NR - 1, kPartial>(n - j, rows, k, a, lda, b + j * b_col, b_row, b_col,
+                                     c + std::ptrdiff_t(j) * ldc, ldc, accumulate);
+}
+
+// The rows [0, m): blocks of kNV vectors, then one block of 1 to kNV vectors, the last partial.
+template <int NV>
+void last_rows(int nv, int rows, int n, int k, const float* a, int lda, const float* b,
+               std::ptrdiff_t b_row, std::ptrdiff_t b_col, float* c, int ldc, bool accumulate) {
+  if constexpr (NV > 0) {
+    constexpr int kCols = NV == 1 ? kNR1 : kNR;
+    if (nv == NV) row_block<NV, kCols, true>(rows, n, k, a, lda, b, b_row, b_col, c, ldc, accumulate);
+    else last_rows<NV - 1>(nv, rows, n, k, a, lda, b, b_row, b_col, c, ldc, accumulate);
+  }
+}
+
+void gemm(int m, int n, int k, const float* a, int lda, const float* b, std::ptrdiff_t b_row,
+          std::ptrdiff_t b_col, float* c, int ldc, bool accumulate) {
+  constexpr int kRows = kNV * V::kW;
+  int i = 0;
+  for (; i + kRows <= m; i += kRows)
+    row_block<kNV, kNR, false>(kRows, n, k, a + i, lda, b, b_row, b_col, c + i, ldc, accumulate);
+  const int r = m - i;
+  if (r > 0)
+    last_rows<kNV>((r + V::kW - 1) / V::kW, r, n, k, a + i, lda, b, b_row, b_col, c + i, ldc,
+                   accumulate);
+}
