@@ -118,67 +118,103 @@ namespace {
 
 using GemmFn = void (*)(int, int, int, const float*, int, const float*, std::ptrdiff_t,
                         std::ptrdiff_t, float*, int, bool);
+using FewRowsFn = void (*)(int, int, int, const float*, int, const float*, std::ptrdiff_t, float*,
+                           int, bool);
+using TransposeFn = void (*)(const float*, int, int, int, float*, int);
 
-GemmFn path(const char* isa) {
-  if (std::strcmp(isa, "portable") == 0) return gemm_portable;
+// One instruction set's functions; few_rows is null where the general tiles serve as well.
+struct Path {
+  const char* isa = nullptr;
+  GemmFn gemm = nullptr;
+  FewRowsFn few_rows = nullptr;
+  TransposeFn transpose = transpose_portable;
+};
+
+// Products of at most this many rows take the column-vector route (gemm_few_rows).
+constexpr int kFewRows = 4;
+
+// A leading dimension of 8 more than a multiple of 16 for the transposes' buffers: rows 2 KiB
+// apart and more would otherwise alias in the store buffer (a 128 x 128 transpose took 5.6
+// instead of 1.2 us).
+int padded(int rows) { return (rows + 15) / 16 * 16 + 8; }
+
+Path path(const char* isa) {
+  Path p;
+  if (std::strcmp(isa, "portable") == 0) {
+    p.isa = "portable";
+    p.gemm = gemm_portable;
+  }
 #ifdef CDDS_ORDERED_GEMM_X86
   __builtin_cpu_init();
-  if (std::strcmp(isa, "avx512") == 0 && __builtin_cpu_supports("avx512f")) return avx512::gemm;
+  if (std::strcmp(isa, "avx512") == 0 && __builtin_cpu_supports("avx512f"))
+    p = {"avx512", avx512::gemm, avx512::gemm_few_rows, avx2::transpose};
   if (std::strcmp(isa, "avx2") == 0 && __builtin_cpu_supports("avx2") &&
       __builtin_cpu_supports("fma"))
-    return avx2::gemm;
+    p = {"avx2", avx2::gemm, avx2::gemm_few_rows, avx2::transpose};
 #endif
-  return nullptr;
-}
-
-const char* best_isa() {
-  for (const char* isa : {"avx512", "avx2"})
-    if (path(isa) != nullptr) return isa;
-  return "portable";
+  return p;
 }
 
 // Chosen on first use (not at static initialisation, whose order across files is unspecified).
-const char* chosen_isa() {
-  static const char* const isa = best_isa();
-  return isa;
+const Path& chosen() {
+  static const Path p = [] {
+    for (const char* isa : {"avx512", "avx2"})
+      if (path(isa).gemm != nullptr) return path(isa);
+    return path("portable");
+  }();
+  return p;
 }
-GemmFn chosen() {
-  static const GemmFn f = path(chosen_isa());
-  return f;
+
+void run(const Path& p, int m, int n, int k, const float* a, int lda, const float* b,
+         std::ptrdiff_t b_row, std::ptrdiff_t b_col, float* c, int ldc, bool accumulate) {
+  if (m > kFewRows || p.few_rows == nullptr) {
+    p.gemm(m, n, k, a, lda, b, b_row, b_col, c, ldc, accumulate);
+    return;
+  }
+  // The few-rows route reads B's rows as vectors: B itself if they are contiguous, else its
+  // transpose in a buffer of this thread.
+  if (b_col == 1) {
+    p.few_rows(m, n, k, a, lda, b, b_row, c, ldc, accumulate);
+    return;
+  }
+  thread_local std::vector<float> bt;
+  const int ldt = padded(n);
+  if (bt.size() < std::size_t(ldt) * std::size_t(k)) bt.resize(std::size_t(ldt) * k);
+  if (b_row == 1) {
+    p.transpose(b, k, n, int(b_col), bt.data(), ldt);
+  } else {
+    for (int kk = 0; kk < k; ++kk)
+      for (int j = 0; j < n; ++j) bt[j + std::size_t(kk) * ldt] = b[kk * b_row + j * b_col];
+  }
+  p.few_rows(m, n, k, a, lda, bt.data(), ldt, c, ldc, accumulate);
 }
 
 }  // namespace
 
 void ordered_gemm(int m, int n, int k, const float* a, int lda, const float* b,
                   std::ptrdiff_t b_row, std::ptrdiff_t b_col, float* c, int ldc, bool accumulate) {
-  chosen()(m, n, k, a, lda, b, b_row, b_col, c, ldc, accumulate);
+  run(chosen(), m, n, k, a, lda, b, b_row, b_col, c, ldc, accumulate);
 }
 
 void ordered_gemm_at(int m, int n, int k, const float* a, int lda, const float* b,
                      std::ptrdiff_t b_row, std::ptrdiff_t b_col, float* c, int ldc,
                      bool accumulate) {
-  // A leading dimension of 8 more than a multiple of 16: rows 2 KiB apart and more would
-  // otherwise alias in the store buffer (a 128 x 128 transpose took 5.6 instead of 1.2 us).
-  const int ldt = (m + 15) / 16 * 16 + 8;
+  const Path& p = chosen();
+  const int ldt = padded(m);
   thread_local std::vector<float> at;
   if (at.size() < std::size_t(ldt) * std::size_t(k)) at.resize(std::size_t(ldt) * k);
-#ifdef CDDS_ORDERED_GEMM_X86
-  if (chosen() != gemm_portable) avx2::transpose(a, k, m, lda, at.data(), ldt);
-  else transpose_portable(a, k, m, lda, at.data(), ldt);
-#else
-  transpose_portable(a, k, m, lda, at.data(), ldt);
-#endif
-  chosen()(m, n, k, at.data(), ldt, b, b_row, b_col, c, ldc, accumulate);
+  p.transpose(a, k, m, lda, at.data(), ldt);
+  run(p, m, n, k, at.data(), ldt, b, b_row, b_col, c, ldc, accumulate);
 }
 
-const char* ordered_gemm_isa() { return chosen_isa(); }
+const char* ordered_gemm_isa() { return chosen().isa; }
 
 bool ordered_gemm_on(const char* isa, int m, int n, int k, const float* a, int lda, const float* b,
                      std::ptrdiff_t b_row, std::ptrdiff_t b_col, float* c, int ldc,
                      bool accumulate) {
-  const GemmFn f = path(isa);
-  if (f == nullptr) return false;
-  f(m, n, k, a, lda, b, b_row, b_col, c, ldc, accumulate);
+  const Path p = path(isa);
+  if (p.gemm == nullptr) return false;
+  run(p, m, n, k, a, lda, b, b_row, b_col, c, ldc, accumulate);
   return true;
 }
 

@@ -80,3 +80,35 @@ void gemm(int m, int n, int k, const float* a, int lda, const float* b, std::ptr
     last_rows<kNV>((r + V::kW - 1) / V::kW, r, n, k, a + i, lda, b, b_row, b_col, c + i, ldc,
                    accumulate);
 }
+
+// A product with few rows (m <= kFewRows: the output layers) with its vectors along the
+// columns instead: each output is still summed in order over k. bt holds B transposed,
+// Bt(j, kk) = bt[j + kk * ldbt]; C's rows go through a buffer, as they are strided.
+void gemm_few_rows(int m, int n, int k, const float* a, int lda, const float* bt,
+                   std::ptrdiff_t ldbt, float* c, int ldc, bool accumulate) {
+  constexpr int kNVJ = 8;  // vectors of columns per block: independent sums to hide latency
+  constexpr int kCols = kNVJ * V::kW;
+  alignas(64) float row[kCols];
+  for (int i = 0; i < m; ++i)
+    for (int j0 = 0; j0 < n; j0 += kCols) {
+      const int cols = n - j0 < kCols ? n - j0 : kCols;
+      const int nv = (cols + V::kW - 1) / V::kW;
+      typename V::Reg acc[kNVJ];
+      for (int j = 0; j < kCols; ++j)
+        row[j] = accumulate && j < cols ? c[i + std::ptrdiff_t(j0 + j) * ldc] : 0.0f;
+      CDDS_UNROLL for (int v = 0; v < kNVJ; ++v) acc[v] = V::load(row + v * V::kW);
+      for (int kk = 0; kk < k; ++kk) {
+        const typename V::Reg ai = V::broadcast(a + i + std::ptrdiff_t(kk) * lda);
+        const float* bk = bt + j0 + kk * ldbt;
+        CDDS_UNROLL for (int v = 0; v < kNVJ; ++v) {
+          if (v >= nv) break;
+          const int lanes = cols - v * V::kW;
+          const typename V::Reg bv =
+              lanes >= V::kW ? V::load(bk + v * V::kW) : V::load_n(bk + v * V::kW, lanes);
+          acc[v] = V::fma(ai, bv, acc[v]);
+        }
+      }
+      CDDS_UNROLL for (int v = 0; v < kNVJ; ++v) V::store(row + v * V::kW, acc[v]);
+      for (int j = 0; j < cols; ++j) c[i + std::ptrdiff_t(j0 + j) * ldc] = row[j];
+    }
+}

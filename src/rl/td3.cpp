@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include <Eigen/Core>
+#include <omp.h>
 
 namespace cdds::rl {
 
@@ -43,17 +44,23 @@ void Td3::act_batch(const Eigen::MatrixXf& obs, Eigen::MatrixXf& out) const {
 
 namespace {
 
-// The update's threading, and all of it: first() and second() side by side on two threads when
-// `two`, else one after the other in that order. Each writes only its own outputs, so the
-// results are the same either way (every product inside is single-threaded).
+// The update's threading, and all of it: first() on OpenMP thread 0 and second() on thread 1,
+// side by side, when `two`; else one after the other in that order. Each writes only its own
+// outputs, so the results are the same either way (every product inside is single-threaded).
+// The split is by thread number, not OpenMP sections (which hand sections to whichever thread
+// comes first), so that a network's data stays in the cache of the core that last wrote it.
 template <class F, class G>
 void side_by_side(bool two, F&& first, G&& second) {
-#pragma omp parallel sections num_threads(2) if (two)
-  {
-#pragma omp section
+  if (!two) {
     first();
-#pragma omp section
     second();
+    return;
+  }
+#pragma omp parallel num_threads(2)
+  {
+    const int thread = omp_get_thread_num();
+    if (thread == 0) first();
+    if (thread == 1 || (thread == 0 && omp_get_num_threads() < 2)) second();  // given 1 thread
   }
 }
 
@@ -166,12 +173,24 @@ UpdateStats Td3::update(const Batch& b) {
   stats.mean_q = mean_q;
   if (config_.max_grad_norm > 0)
     nn::clip_grad_norm(q1_.grads(), q2_.grads(), config_.max_grad_norm);
-  side_by_side(twin, [&] { q1_opt_.step(q1_.params(), q1_.grads()); },
-               [&] { q2_opt_.step(q2_.params(), q2_.grads()); });
+  //    Every policy_delay iterations the critics' soft updates (step 4's in TD3.py) follow
+  //    their Adam steps on the same thread: the actor step does not change the critics.
+  const bool delayed = iterations_ % config_.policy_delay == 0;
+  side_by_side(
+      twin,
+      [&] {
+        q1_opt_.step(q1_.params(), q1_.grads());
+        if (delayed) soft_update(q1_, q1_target_);
+      },
+      [&] {
+        q2_opt_.step(q2_.params(), q2_.grads());
+        if (delayed) soft_update(q2_, q2_target_);
+      });
   clock.lap(&prof.critic_adam);
 
-  // 4. Every policy_delay iterations: actor step on -mean Q1(s, actor(s)), then soft updates.
-  if (iterations_ % config_.policy_delay == 0) {
+  // 4. Every policy_delay iterations: actor step on -mean Q1(s, actor(s)), then the actor's
+  //    soft update.
+  if (delayed) {
     //    The two column blocks of the batch contribute their parts of the loss and of the
     //    gradient side by side; the parts are summed in a fixed order.
     const Eigen::Index n = b.obs.cols();
@@ -185,20 +204,11 @@ UpdateStats Td3::update(const Batch& b) {
     });
     clock.lap(&prof.actor);
     stats.actor_loss = double(part_loss[0]) + double(part_loss[1]);
-    //    The critics' soft updates do not depend on the actor step: they run beside it.
-    side_by_side(
-        twin,
-        [&] {
-          actor_.grads() = part_[0].grads + part_[1].grads;
-          if (config_.max_grad_norm > 0)
-            nn::clip_grad_norm(actor_.grads(), no_grads_, config_.max_grad_norm);
-          actor_opt_.step(actor_.params(), actor_.grads());
-          soft_update(actor_, actor_target_);
-        },
-        [&] {
-          soft_update(q1_, q1_target_);
-          soft_update(q2_, q2_target_);
-        });
+    actor_.grads() = part_[0].grads + part_[1].grads;
+    if (config_.max_grad_norm > 0)
+      nn::clip_grad_norm(actor_.grads(), no_grads_, config_.max_grad_norm);
+    actor_opt_.step(actor_.params(), actor_.grads());
+    soft_update(actor_, actor_target_);
     clock.lap(&prof.actor_adam);
     ++prof.actor_updates;
     stats.actor_updated = true;
