@@ -105,7 +105,7 @@ void run_bench_td3(const BenchTd3Options& o) {
   }
   rl::Batch batch;
   for (int w = 0; w < 4; ++w) {  // warm-up: sizes every workspace
-    buf.sample(o.batch, batch);
+    buf.sample(o.batch, batch, std::min(threads, 2));
     td3.update(batch);
   }
   const double flop_per_iter = 2.0 * double(rl::Td3::iteration_macs(nets, cfg.policy_delay, o.batch));
@@ -126,7 +126,7 @@ void run_bench_td3(const BenchTd3Options& o) {
     const auto t0 = std::chrono::steady_clock::now();
     for (int i = 0; i < o.iters; ++i) {
       const auto s0 = std::chrono::steady_clock::now();
-      buf.sample(o.batch, batch);
+      buf.sample(o.batch, batch, std::min(threads, 2));
       if (o.profile)
         sampling += std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
       td3.update(batch);

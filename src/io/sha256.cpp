@@ -5,6 +5,11 @@
 #include <algorithm>
 #include <cstring>
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define CDDS_SHA256_X86 1
+#endif
+
 namespace cdds::io {
 
 namespace {
@@ -28,13 +33,8 @@ constexpr uint32_t kInitial[8] = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a
 
 inline uint32_t rotr(uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
 
-}  // namespace
-
-Sha256::Sha256() {
-  std::memcpy(state_.data(), kInitial, sizeof kInitial);
-}
-
-void Sha256::compress(const uint8_t* block) {
+// One block into the state, as FIPS 180-4 6.2.2 writes it: the definition.
+void compress_portable(uint32_t* state_, const uint8_t* block) {
   uint32_t w[64];
   for (int t = 0; t < 16; ++t) {
     w[t] = uint32_t{block[4 * t]} << 24 | uint32_t{block[4 * t + 1]} << 16 |
@@ -65,6 +65,72 @@ void Sha256::compress(const uint8_t* block) {
   }
   state_[0] += a; state_[1] += b; state_[2] += c; state_[3] += d;
   state_[4] += e; state_[5] += f; state_[6] += g; state_[7] += h;
+}
+
+#ifdef CDDS_SHA256_X86
+// The same with the CPU's SHA extensions (SHA-NI; on AMD since Zen): sha256rnds2 runs two
+// rounds on the state held as (A, B, E, F) and (C, D, G, H), sha256msg1 and sha256msg2 extend
+// the message schedule four words at a time. The portable code hashes 195 MB/s here, so a
+// 217 MB checkpoint's checksum took 1.1 s.
+__attribute__((target("sha,sse4.1"))) void compress_sha_ni(uint32_t* state,
+                                                            const uint8_t* block) {
+  const __m128i bswap = _mm_set_epi64x(0x0c0d0e0f08090a0bLL, 0x0405060700010203LL);
+  const __m128i dcba = _mm_loadu_si128(reinterpret_cast<const __m128i*>(state));
+  const __m128i hgfe = _mm_loadu_si128(reinterpret_cast<const __m128i*>(state + 4));
+  const __m128i cdab = _mm_shuffle_epi32(dcba, 0xB1), efgh = _mm_shuffle_epi32(hgfe, 0x1B);
+  const __m128i abef0 = _mm_alignr_epi8(cdab, efgh, 8);
+  const __m128i cdgh0 = _mm_blend_epi16(efgh, cdab, 0xF0);
+  __m128i abef = abef0, cdgh = cdgh0;
+  __m128i w[4];  // the schedule's last 16 words, four to a register
+  for (int i = 0; i < 4; ++i)
+    w[i] = _mm_shuffle_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(block + 16 * i)),
+                            bswap);
+  for (int g = 0; g < 16; ++g) {  // rounds 4g to 4g + 3
+    __m128i& x = w[g % 4];
+    if (g >= 4) {  // W[t] = s1(W[t-2]) + W[t-7] + s0(W[t-15]) + W[t-16], four at once
+      const __m128i w7 = _mm_alignr_epi8(w[(g + 3) % 4], w[(g + 2) % 4], 4);
+      x = _mm_sha256msg2_epu32(_mm_add_epi32(_mm_sha256msg1_epu32(x, w[(g + 1) % 4]), w7),
+                               w[(g + 3) % 4]);
+    }
+    const __m128i msg =
+        _mm_add_epi32(x, _mm_loadu_si128(reinterpret_cast<const __m128i*>(kRound + 4 * g)));
+    // Two rounds make the old (A, B, E, F) the new (C, D, G, H): after two more, each
+    // register holds its own part again.
+    cdgh = _mm_sha256rnds2_epu32(cdgh, abef, msg);
+    abef = _mm_sha256rnds2_epu32(abef, cdgh, _mm_shuffle_epi32(msg, 0x0E));
+  }
+  abef = _mm_add_epi32(abef, abef0);
+  cdgh = _mm_add_epi32(cdgh, cdgh0);
+  const __m128i feba = _mm_shuffle_epi32(abef, 0x1B), dchg = _mm_shuffle_epi32(cdgh, 0xB1);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(state), _mm_blend_epi16(feba, dchg, 0xF0));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(state + 4), _mm_alignr_epi8(dchg, feba, 8));
+}
+#endif
+
+using CompressFn = void (*)(uint32_t*, const uint8_t*);
+
+// Chosen on first use.
+CompressFn fastest() {
+  static const CompressFn f = [] {
+#ifdef CDDS_SHA256_X86
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("sha") && __builtin_cpu_supports("sse4.1")) return compress_sha_ni;
+#endif
+    return compress_portable;
+  }();
+  return f;
+}
+
+}  // namespace
+
+const char* sha256_implementation() { return fastest() == compress_portable ? "portable" : "sha-ni"; }
+
+Sha256::Sha256(bool portable) : portable_(portable) {
+  std::memcpy(state_.data(), kInitial, sizeof kInitial);
+}
+
+void Sha256::compress(const uint8_t* block) {
+  (portable_ ? compress_portable : fastest())(state_.data(), block);
 }
 
 void Sha256::update(const void* data, size_t n) {
@@ -100,7 +166,7 @@ std::array<uint8_t, 32> Sha256::digest() {
   for (int i = 0; i < 8; ++i) {
     for (int j = 0; j < 4; ++j) out[size_t(4 * i + j)] = static_cast<uint8_t>(state_[size_t(i)] >> (24 - 8 * j));
   }
-  *this = Sha256();
+  *this = Sha256(portable_);
   return out;
 }
 
@@ -117,6 +183,12 @@ std::string Sha256::hex_digest() {
 
 std::string sha256_hex(const void* data, size_t n) {
   Sha256 h;
+  h.update(data, n);
+  return h.hex_digest();
+}
+
+std::string sha256_hex_portable(const void* data, size_t n) {
+  Sha256 h(true);
   h.update(data, n);
   return h.hex_digest();
 }

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <string>
 
 using cdds::io::Sha256;
@@ -43,4 +44,19 @@ TEST(Sha256, DigestResetsToTheEmptyMessage) {
   h.update("abc");
   (void)h.digest();
   EXPECT_EQ(h.hex_digest(), sha256_hex(""));
+}
+
+TEST(Sha256, TheCpusExtensionsGiveThePortableDigests) {
+  // Every length from 0 to 300 bytes (every padding case, one to five blocks) and 1 MB of
+  // varied bytes; on a CPU without SHA extensions both sides are the portable code.
+  std::string msg;
+  for (int i = 0; i < 300; ++i) msg.push_back(static_cast<char>((i * 131 + 7) ^ (i >> 3)));
+  for (size_t n = 0; n <= msg.size(); ++n)
+    ASSERT_EQ(sha256_hex(msg.data(), n), cdds::io::sha256_hex_portable(msg.data(), n)) << n;
+  std::string big(1 << 20, '\0');
+  for (size_t i = 0; i < big.size(); ++i) big[i] = static_cast<char>((i * 2654435761u) >> 13);
+  EXPECT_EQ(sha256_hex(big), cdds::io::sha256_hex_portable(big.data(), big.size()));
+  EXPECT_EQ(cdds::io::sha256_hex_portable("abc", 3),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  std::printf("SHA-256 runs on %s here\n", cdds::io::sha256_implementation());
 }

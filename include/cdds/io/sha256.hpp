@@ -12,7 +12,8 @@ namespace cdds::io {
 
 class Sha256 {
  public:
-  Sha256();
+  // portable: the portable compression even where the CPU has SHA extensions (for tests).
+  explicit Sha256(bool portable = false);
   // Appends `n` bytes to the message.
   void update(const void* data, size_t n);
   void update(const std::string& s) { update(s.data(), s.size()); }
@@ -23,6 +24,7 @@ class Sha256 {
 
  private:
   void compress(const uint8_t* block);  // one 64-byte block into state_
+  bool portable_;
   std::array<uint32_t, 8> state_;
   std::array<uint8_t, 64> buffer_;  // a partial block
   size_t buffered_ = 0;             // bytes in buffer_
@@ -31,6 +33,10 @@ class Sha256 {
 
 // The SHA-256 of `n` bytes as 64 lower-case hex digits.
 std::string sha256_hex(const void* data, size_t n);
+// The same with the portable compression, whatever the CPU has (for tests).
+std::string sha256_hex_portable(const void* data, size_t n);
+// The compression this CPU runs: "sha-ni" (x86 SHA extensions) or "portable".
+const char* sha256_implementation();
 inline std::string sha256_hex(const std::string& s) { return sha256_hex(s.data(), s.size()); }
 
 }  // namespace cdds::io
