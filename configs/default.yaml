@@ -9,10 +9,10 @@
 #   beta/theta, epsilon 0.15, K_c 10 spread over the last 10 steps), a safety distance d_s of
 #   3 cm (at 10 cm, passing a 0.81 m door, 5.5 cm a side, is penalised), and a jerk
 #   penalty (k_jerk 0.02, Eq. 9 per step);
-# - gamma 0.97; small networks, one update per environment step at lr 3e-4, 1M steps (13 min
-#   alone on two threads of a 2-core AVX2 machine, 12 min on one thread of an AVX-512 one with a
-#   second run beside it; 600k passed the corridor doors less often), exploration noise
-#   0.3 -> 0.02 over the first 300k steps;
+# - gamma 0.97; small networks, one update per environment step at lr 3e-4, 1M steps (about 6
+#   min alone on the two cores of an AVX-512 machine with ordered products, 13 min with Eigen's
+#   on an AVX2 one; 600k passed the corridor doors less often), exploration noise 0.3 -> 0.02
+#   over the first 300k steps;
 # - deployed (not trained) with a low-pass filter on the commands that fades out near obstacles
 #   and a proximity arbitration that hands the joystick through with nothing within 1.5 m and
 #   gives the actor a share rising linearly to 1 at contact (trained with either, the policies
@@ -36,6 +36,9 @@ env:
     mix: {wanderer: 0, pilot: 1}
 networks:
   preset: small
+  products: ordered              # summed in one order, AVX-512 where the CPU has it: 1.6x the
+                                 # speed of `eigen`, which trains policies/cdds_default.h5
+                                 # (docs/td3.md "Ordered products", docs/training.md "Fifteenth pass")
   actor: {hidden: [128, 128]}
   critic: {hidden: [128, 128]}
 td3:

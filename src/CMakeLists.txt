@@ -99,7 +99,7 @@ endif()
 
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(cdds ${cli_srcs})
-target_link_libraries(cdds PRIVATE cdds_train cdds_drive CLI11::CLI11 OpenMP::OpenMP_CXX)
+target_link_libraries(cdds PRIVATE cdds_train cdds_drive CLI11::CLI11 OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
 # The git revision recorded in run directories and exported actors, found at every build
 # (tools/git_revision.cmake): cdds_git_revision.h, rewritten only when it changes.
 set(CDDS_REVISION_HEADER ${PROJECT_BINARY_DIR}/generated/cdds_git_revision.h)

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Times TD3 updates in PyTorch on the CPU: the anchor `cdds bench td3` is compared with.
 
     tools/bench_pytorch_td3.py [--preset paper|small] [--hidden 128,128] [--batch 256]
@@ -50,7 +50,7 @@ class Critic(nn.Module):
         self.layers = nn.ModuleList()
         for i, (a, b) in enumerate(zip(sizes, sizes[1:])):
             self.layers.append(nn.Linear(a + (act if i == 0 and action_layer == 0 else 0), b))
-        self.act_in = nn.Linear(act, hidden[action_layer - 1]) if action_layer > 0 else None
+        self.act_in = nn.Linear(act, hidden[action_layer]) if action_layer > 0 else None
         self.out = nn.Linear(sizes[-1], 1)
 
     def forward(self, s, a):

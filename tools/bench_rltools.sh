@@ -4,31 +4,35 @@
 # alternating on one machine, medians of wall time and their ratio.
 #
 # usage: tools/bench_rltools.sh RLTOOLS_DIR [--cdds BIN] [--runs N] [--march ARCH]
+#                               [--products ordered|eigen]
 #   RLTOOLS_DIR  a checkout of github.com/rl-tools/rl-tools (its include/ and src/ are read,
 #                nothing of it enters cdds); the example is built into a temporary directory
 #                with -Ofast -march=ARCH (default x86-64-v3) and Debian's OpenBLAS, as its
 #                README recommends, and run with OPENBLAS_NUM_THREADS=1
 #   --cdds       the cdds binary (default build/cdds)
 #   --runs       runs of each (default 5)
+#   --products   cdds's networks.products (default ordered, docs/td3.md "Ordered products")
 # The settings, RLtools' TD3 loop defaults: 20,000 steps, 64-64 ReLU networks, batch 100,
 # 100 uniform warm-up steps, gamma 0.99, Adam lr 1e-3, exploration sigma 0.1, target noise 0.2
 # clipped at 0.5, policy delay 2, tau 0.005, a replay buffer of 20,000, 10 deterministic
 # evaluation episodes every 1,000 steps.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
-[ $# -ge 1 ] || { echo "usage: tools/bench_rltools.sh RLTOOLS_DIR [--cdds BIN] [--runs N] [--march ARCH]" >&2; exit 2; }
+[ $# -ge 1 ] || { echo "usage: tools/bench_rltools.sh RLTOOLS_DIR [--cdds BIN] [--runs N] [--march ARCH] [--products ordered|eigen]" >&2; exit 2; }
 rlt="$1"; shift
-cdds="$here/build/cdds" runs=5 march=x86-64-v3
+cdds="$here/build/cdds" runs=5 march=x86-64-v3 products=ordered
 while [ $# -gt 0 ]; do
   case "$1" in
     --cdds) cdds="$2"; shift 2 ;;
     --runs) runs="$2"; shift 2 ;;
     --march) march="$2"; shift 2 ;;
+    --products) products="$2"; shift 2 ;;
     *) echo "bench_rltools.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
 example="$rlt/src/rl/environments/pendulum/td3/cpu/standalone.cpp"
 [ -f "$example" ] || { echo "bench_rltools.sh: $example: not found (RLTOOLS_DIR must be a checkout of rl-tools/rl-tools)" >&2; exit 2; }
+case "$products" in ordered | eigen) ;; *) echo "bench_rltools.sh: --products: ordered or eigen, not $products" >&2; exit 2 ;; esac
 [ -x "$cdds" ] || { echo "bench_rltools.sh: $cdds: no cdds binary" >&2; exit 2; }
 [ -f /usr/include/x86_64-linux-gnu/openblas-pthread/cblas.h ] || [ -f /usr/include/cblas.h ] ||
   { echo "bench_rltools.sh: OpenBLAS headers missing (apt-get install libopenblas-dev)" >&2; exit 2; }
@@ -37,11 +41,12 @@ tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 g++ -I "$rlt/include" "$example" -lopenblas -DRL_TOOLS_BACKEND_ENABLE_OPENBLAS -std=c++17 \
   -Ofast -march="$march" -o "$tmp/pendulum_td3"
-cat > "$tmp/cdds.yaml" <<'YAML'
+cat > "$tmp/cdds.yaml" <<YAML
 seed: 1
 env: {type: pendulum}
 networks:
   preset: small
+  products: $products
   actor: {hidden: [64, 64]}
   critic: {hidden: [64, 64], action_layer: 0, action_input: concat}
 td3: {gamma: 0.99, actor_lr: 1.0e-3, critic_lr: 1.0e-3, batch_size: 100}

@@ -4,6 +4,7 @@
 // an iteration into its phases.
 // cdds bench pendulum: one seeded TD3 training run on Pendulum-v1 through the Trainer, then a
 // deterministic evaluation (tools/bench_pendulum_zoo.sh runs it for several seeds).
+#include <dlfcn.h>
 #include <omp.h>
 
 #include <Eigen/Core>
@@ -48,16 +49,37 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-// The fp32 GFLOP/s of an n x n x n sgemm (Eigen, `threads` threads), median of 5 after one
-// warm-up: what the machine's cores reach on the largest, best-blocked product.
-double sgemm_gflops(int n, int threads) {
-  Eigen::setNbThreads(threads);
+// The fp32 GFLOP/s of an n x n x n sgemm on `threads` threads, median of 5 after one warm-up:
+// what the machine's cores reach on the largest, best-blocked product. OpenBLAS's where its
+// library can be loaded (libopenblas-dev; its kernels are picked for the CPU at run time),
+// else Eigen's, which the x86-64-v3 build fixes at AVX2 even on an AVX-512 CPU. `source`
+// names the one used.
+double sgemm_gflops(int n, int threads, std::string* source) {
+  using Sgemm = void (*)(int, int, int, int, int, int, float, const float*, int, const float*, int,
+                         float, float*, int);
+  using SetThreads = void (*)(int);
+  void* blas = dlopen("libopenblas.so.0", RTLD_NOW | RTLD_LOCAL);
+  Sgemm sgemm = blas != nullptr ? reinterpret_cast<Sgemm>(dlsym(blas, "cblas_sgemm")) : nullptr;
+  auto set_threads =
+      blas != nullptr ? reinterpret_cast<SetThreads>(dlsym(blas, "openblas_set_num_threads")) : nullptr;
+  if (sgemm != nullptr && set_threads != nullptr) {
+    set_threads(threads);
+    *source = "OpenBLAS";
+  } else {
+    sgemm = nullptr;
+    Eigen::setNbThreads(threads);
+    *source = "Eigen";
+  }
   const Eigen::MatrixXf a = Eigen::MatrixXf::Random(n, n), b = Eigen::MatrixXf::Random(n, n);
   Eigen::MatrixXf c(n, n);
   std::vector<double> rates;
   for (int r = 0; r < 6; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
-    c.noalias() = a * b;
+    constexpr int kColMajor = 102, kNoTrans = 111;  // CBLAS's enums
+    if (sgemm != nullptr)
+      sgemm(kColMajor, kNoTrans, kNoTrans, n, n, n, 1.f, a.data(), n, b.data(), n, 0.f, c.data(), n);
+    else
+      c.noalias() = a * b;
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (r > 0) rates.push_back(2.0 * n * double(n) * n / sec / 1e9);
   }
@@ -158,9 +180,10 @@ void run_bench_td3(const BenchTd3Options& o) {
     }
   }
   if (o.peak_n > 0) {
-    const double peak = sgemm_gflops(o.peak_n, threads);
-    std::printf("peak: %d^3 sgemm on %d threads %.1f GFLOP/s; this is %.0f %% of it\n", o.peak_n,
-                threads, peak, 100.0 * gflops / peak);
+    std::string source;
+    const double peak = sgemm_gflops(o.peak_n, threads, &source);
+    std::printf("peak: %d^3 sgemm (%s) on %d threads %.1f GFLOP/s; this is %.0f %% of it\n",
+                o.peak_n, source.c_str(), threads, peak, 100.0 * gflops / peak);
   }
 }
 

@@ -10,24 +10,16 @@ Adam::Adam(const AdamSpec& spec, Eigen::Index num_params) : spec_(spec) {
 }
 
 void Adam::step(Eigen::Ref<Eigen::VectorXf> params, const Eigen::Ref<const Eigen::VectorXf>& grads) {
-  begin_step();
-  step_part(params, grads, 0, params.size());
-}
-
-void Adam::step_part(Eigen::Ref<Eigen::VectorXf> params,
-                     const Eigen::Ref<const Eigen::VectorXf>& grads, Eigen::Index begin,
-                     Eigen::Index count) {
+  ++t_;
   const float b1 = static_cast<float>(spec_.beta1), b2 = static_cast<float>(spec_.beta2);
   const double bias1 = 1.0 - std::pow(spec_.beta1, double(t_));
   const double bias2 = 1.0 - std::pow(spec_.beta2, double(t_));
   const float step_size = static_cast<float>(spec_.lr / bias1);
   const float inv_sqrt_bias2 = static_cast<float>(1.0 / std::sqrt(bias2));
   const float eps = static_cast<float>(spec_.eps);
-  auto m = m_.segment(begin, count), v = v_.segment(begin, count);
-  const auto g = grads.segment(begin, count);
-  m = b1 * m + (1.f - b1) * g;
-  v = b2 * v + (1.f - b2) * g.cwiseProduct(g);
-  params.segment(begin, count).array() -= step_size * m.array() / (v.array().sqrt() * inv_sqrt_bias2 + eps);
+  m_ = b1 * m_ + (1.f - b1) * grads;
+  v_ = b2 * v_ + (1.f - b2) * grads.cwiseProduct(grads);
+  params.array() -= step_size * m_.array() / (v_.array().sqrt() * inv_sqrt_bias2 + eps);
 }
 
 void Adam::visit(StateVisitor& v, const std::string& prefix) {

@@ -204,22 +204,15 @@ UpdateStats Td3::update(const Batch& b) {
     });
     clock.lap(&prof.actor);
     stats.actor_loss = double(part_loss[0]) + double(part_loss[1]);
-    //    Then the sum of the parts, the Adam step and the soft update, element by element: over
-    //    the two halves of the parameters side by side (after the whole sum when clipping, which
-    //    needs its norm).
-    const bool clip = config_.max_grad_norm > 0;
-    if (clip) {
-      actor_.grads() = part_[0].grads + part_[1].grads;
+    //    One thread: the step split over the parameters' halves on two threads trained other
+    //    weights (8th digit after 600 updates); likeliest cause, GCC contracting Eigen's packet
+    //    products and sums into FMAs (-ffp-contract=fast, its C++ default) as the code around
+    //    them allows, so that one formula on a segment rounds differently.
+    actor_.grads() = part_[0].grads + part_[1].grads;
+    if (config_.max_grad_norm > 0)
       nn::clip_grad_norm(actor_.grads(), no_grads_, config_.max_grad_norm);
-    }
-    actor_opt_.begin_step();
-    by_halves(twin, actor_.params().size(), [&](int, Eigen::Index begin, Eigen::Index count) {
-      if (!clip)
-        actor_.grads().segment(begin, count) =
-            part_[0].grads.segment(begin, count) + part_[1].grads.segment(begin, count);
-      actor_opt_.step_part(actor_.params(), actor_.grads(), begin, count);
-      soft_update(actor_, actor_target_, begin, count);
-    });
+    actor_opt_.step(actor_.params(), actor_.grads());
+    soft_update(actor_, actor_target_);
     clock.lap(&prof.actor_adam);
     ++prof.actor_updates;
     stats.actor_updated = true;
@@ -230,14 +223,8 @@ UpdateStats Td3::update(const Batch& b) {
 }
 
 void Td3::soft_update(const nn::Mlp& net, nn::Mlp& target) const {
-  soft_update(net, target, 0, net.params().size());
-}
-
-void Td3::soft_update(const nn::Mlp& net, nn::Mlp& target, Eigen::Index begin,
-                      Eigen::Index count) const {
   const float tau = static_cast<float>(config_.tau);
-  auto t = target.params().segment(begin, count);
-  t = tau * net.params().segment(begin, count) + (1.f - tau) * t;
+  target.params() = tau * net.params() + (1.f - tau) * target.params();
 }
 
 namespace {

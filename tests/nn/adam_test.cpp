@@ -3,9 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
-
-#include "cdds/core/rng.hpp"
 
 using cdds::nn::Adam;
 using cdds::nn::AdamSpec;
@@ -49,27 +46,4 @@ TEST(Adam, ClipGradNormScalesTheJointNorm) {
   c << 0.5f;
   cdds::nn::clip_grad_norm(c, empty, 1.0);
   EXPECT_EQ(c[0], 0.5f);  // under the limit: untouched
-}
-
-TEST(Adam, AStepInPartsGivesTheBitsOfTheWholeStep) {
-  // Threads step disjoint ranges of one vector (rl::Td3's actor step): any cut, including ones
-  // inside a vector register's width, gives every bit of the whole step.
-  for (const Eigen::Index n : {1, 9, 33, 257, 20225})
-    for (const Eigen::Index cut : {Eigen::Index(1), Eigen::Index(5), n / 2, n - 1}) {
-      if (cut <= 0 || cut >= n) continue;
-      cdds::Rng rng(uint64_t(n + cut));
-      cdds::nn::Adam whole(cdds::nn::AdamSpec{}, n), parts(cdds::nn::AdamSpec{}, n);
-      Eigen::VectorXf p(n), g(n);
-      for (Eigen::Index i = 0; i < n; ++i) p[i] = float(rng.normal());
-      Eigen::VectorXf q = p;
-      for (int t = 0; t < 4; ++t) {
-        for (Eigen::Index i = 0; i < n; ++i) g[i] = float(rng.normal());
-        whole.step(p, g);
-        parts.begin_step();
-        parts.step_part(q, g, cut, n - cut);  // in either order
-        parts.step_part(q, g, 0, cut);
-      }
-      EXPECT_EQ(std::memcmp(p.data(), q.data(), sizeof(float) * size_t(n)), 0) << n << " " << cut;
-      EXPECT_EQ(whole.steps(), parts.steps());
-    }
 }

@@ -26,12 +26,6 @@ class Adam {
   Adam(const AdamSpec& spec, Eigen::Index num_params);
   // One step: updates `params` in place from `grads` (same size as num_params).
   void step(Eigen::Ref<Eigen::VectorXf> params, const Eigen::Ref<const Eigen::VectorXf>& grads);
-  // The same step in parts, for threads: begin_step() once, then step_part() on disjoint ranges
-  // [begin, begin + count) that cover the parameters. Every element is computed on its own, so
-  // the parts give the bits of step().
-  void begin_step() { ++t_; }
-  void step_part(Eigen::Ref<Eigen::VectorXf> params, const Eigen::Ref<const Eigen::VectorXf>& grads,
-                 Eigen::Index begin, Eigen::Index count);
 
   const AdamSpec& spec() const { return spec_; }
   int64_t steps() const { return t_; }
