@@ -86,6 +86,28 @@ double sgemm_gflops(int n, int threads, std::string* source) {
   return median(rates);
 }
 
+// The FMA units' rate as the ordered products reach it: a 64 x 6 x 256 product, whose operands
+// stay in L1, on `threads` threads at once, median of 3 runs of 20,000. A large sgemm may not
+// have the CPU's widest kernel (Debian's OpenBLAS 0.3.21 runs AVX2 kernels on a Zen 5).
+double ordered_kernel_gflops(int threads) {
+  constexpr int m = 64, n = 6, k = 256, reps = 20000;
+  std::vector<double> rates;
+  for (int run = 0; run < 3; ++run) {
+    double seconds = 0;
+#pragma omp parallel num_threads(threads) reduction(max : seconds)
+    {
+      std::vector<float> a(m * k, 1e-3f), b(k * n, 1e-3f), c(m * n);
+#pragma omp barrier
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int r = 0; r < reps; ++r)
+        nn::ordered_gemm(m, n, k, a.data(), m, b.data(), 1, k, c.data(), m, r > 0);
+      seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    rates.push_back(2.0 * m * n * k * double(reps) * threads / seconds / 1e9);
+  }
+  return median(rates);
+}
+
 rl::NetworksConfig bench_networks(const BenchTd3Options& o, int act_dim) {
   rl::NetworksConfig nets = rl::network_preset(o.preset, o.obs_dim, act_dim);
   nn::parse_products(o.products, nets.actor.products);
@@ -181,9 +203,12 @@ void run_bench_td3(const BenchTd3Options& o) {
   }
   if (o.peak_n > 0) {
     std::string source;
-    const double peak = sgemm_gflops(o.peak_n, threads, &source);
-    std::printf("peak: %d^3 sgemm (%s) on %d threads %.1f GFLOP/s; this is %.0f %% of it\n",
-                o.peak_n, source.c_str(), threads, peak, 100.0 * gflops / peak);
+    const double sgemm = sgemm_gflops(o.peak_n, threads, &source);
+    const double kernel = ordered_kernel_gflops(threads);
+    std::printf("peak: %d^3 sgemm (%s) on %d threads %.1f GFLOP/s, ordered_gemm in L1 (%s) "
+                "%.1f GFLOP/s; this is %.0f %% of the higher\n",
+                o.peak_n, source.c_str(), threads, sgemm, nn::ordered_gemm_isa(), kernel,
+                100.0 * gflops / std::max(sgemm, kernel));
   }
 }
 
