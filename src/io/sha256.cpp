@@ -6,6 +6,7 @@
 #include <cstring>
 
 #if defined(__x86_64__) && defined(__GNUC__)
+#include <cpuid.h>
 #include <immintrin.h>
 #define CDDS_SHA256_X86 1
 #endif
@@ -113,8 +114,12 @@ using CompressFn = void (*)(uint32_t*, const uint8_t*);
 CompressFn fastest() {
   static const CompressFn f = [] {
 #ifdef CDDS_SHA256_X86
-    __builtin_cpu_init();
-    if (__builtin_cpu_supports("sha") && __builtin_cpu_supports("sse4.1")) return compress_sha_ni;
+    // CPUID leaf 7 EBX bit 29: SHA; leaf 1 ECX bit 19: SSE4.1 (clang 14 has no "sha" for
+    // __builtin_cpu_supports).
+    unsigned a = 0, b = 0, c = 0, d = 0;
+    const bool sse41 = __get_cpuid(1, &a, &b, &c, &d) && (c & (1u << 19)) != 0;
+    const bool sha = __get_cpuid_count(7, 0, &a, &b, &c, &d) && (b & (1u << 29)) != 0;
+    if (sse41 && sha) return compress_sha_ni;
 #endif
     return compress_portable;
   }();

@@ -11,6 +11,16 @@
 #endif
 // The tiles' loops over registers, unrolled so that the accumulators stay in registers.
 #define CDDS_UNROLL _Pragma("GCC unroll 16")
+// Every function of a region compiled for an instruction set beyond the build's (GCC's and
+// clang's spellings).
+#if defined(__clang__)
+#define CDDS_TARGET_BEGIN(isa) _Pragma(CDDS_STR(clang attribute push(__attribute__((target(isa))), apply_to = function)))
+#define CDDS_TARGET_END _Pragma("clang attribute pop")
+#else
+#define CDDS_TARGET_BEGIN(isa) _Pragma("GCC push_options") _Pragma(CDDS_STR(GCC target(isa)))
+#define CDDS_TARGET_END _Pragma("GCC pop_options")
+#endif
+#define CDDS_STR(x) #x
 
 namespace cdds::nn {
 
@@ -37,8 +47,7 @@ void transpose_portable(const float* a, int rows, int cols, int lda, float* at, 
 }  // namespace
 
 #ifdef CDDS_ORDERED_GEMM_X86
-#pragma GCC push_options
-#pragma GCC target("avx512f")
+CDDS_TARGET_BEGIN("avx512f")
 namespace avx512 {
 struct V {
   using Reg = __m512;
@@ -58,10 +67,9 @@ struct V {
 constexpr int kNV = 4, kNR = 6, kNR1 = 16;
 #include "ordered_gemm_tiles.inc"
 }  // namespace avx512
-#pragma GCC pop_options
+CDDS_TARGET_END
 
-#pragma GCC push_options
-#pragma GCC target("avx2,fma")
+CDDS_TARGET_BEGIN("avx2,fma")
 namespace avx2 {
 struct V {
   using Reg = __m256;
@@ -111,7 +119,7 @@ void transpose(const float* a, int rows, int cols, int lda, float* at, int ldt) 
   transpose_portable(a + std::ptrdiff_t(c0) * lda, rows, cols - c0, lda, at + c0, ldt);
 }
 }  // namespace avx2
-#pragma GCC pop_options
+CDDS_TARGET_END
 #endif
 
 namespace {
