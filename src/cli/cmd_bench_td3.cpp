@@ -60,8 +60,9 @@ double sgemm_gflops(int n, int threads, std::string* source) {
   using SetThreads = void (*)(int);
   void* blas = dlopen("libopenblas.so.0", RTLD_NOW | RTLD_LOCAL);
   Sgemm sgemm = blas != nullptr ? reinterpret_cast<Sgemm>(dlsym(blas, "cblas_sgemm")) : nullptr;
-  auto set_threads =
-      blas != nullptr ? reinterpret_cast<SetThreads>(dlsym(blas, "openblas_set_num_threads")) : nullptr;
+  auto set_threads = blas != nullptr
+                         ? reinterpret_cast<SetThreads>(dlsym(blas, "openblas_set_num_threads"))
+                         : nullptr;
   if (sgemm != nullptr && set_threads != nullptr) {
     set_threads(threads);
     *source = "OpenBLAS";
@@ -77,7 +78,8 @@ double sgemm_gflops(int n, int threads, std::string* source) {
     const auto t0 = std::chrono::steady_clock::now();
     constexpr int kColMajor = 102, kNoTrans = 111;  // CBLAS's enums
     if (sgemm != nullptr)
-      sgemm(kColMajor, kNoTrans, kNoTrans, n, n, n, 1.f, a.data(), n, b.data(), n, 0.f, c.data(), n);
+      sgemm(kColMajor, kNoTrans, kNoTrans, n, n, n, 1.f, a.data(), n, b.data(), n, 0.f, c.data(),
+            n);
     else
       c.noalias() = a * b;
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -128,7 +128,9 @@ CompressFn fastest() {
 
 }  // namespace
 
-const char* sha256_implementation() { return fastest() == compress_portable ? "portable" : "sha-ni"; }
+const char* sha256_implementation() {
+  return fastest() == compress_portable ? "portable" : "sha-ni";
+}
 
 Sha256::Sha256(bool portable) : portable_(portable) {
   std::memcpy(state_.data(), kInitial, sizeof kInitial);

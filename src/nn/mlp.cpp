@@ -73,14 +73,16 @@ void MlpT<S>::init(Rng& rng) {
       fill(params_.data() + off_[i].w, int64_t(out) * in, 1.0 / std::sqrt(double(joint_in)));
       if (side) {
         const int fan = spec_.side_separate ? spec_.side_dim : joint_in;
-        fill(params_.data() + side_off_, int64_t(out) * spec_.side_dim, 1.0 / std::sqrt(double(fan)));
+        fill(params_.data() + side_off_, int64_t(out) * spec_.side_dim,
+             1.0 / std::sqrt(double(fan)));
       }
       fill(params_.data() + off_[i].b, out, 1.0 / std::sqrt(double(bias_fan_in)));
     } else {
       fill(params_.data() + off_[i].w, int64_t(out) * in, std::sqrt(6.0 / (joint_in + out)));
       if (side) {
         const int fan = spec_.side_separate ? spec_.side_dim : joint_in;
-        fill(params_.data() + side_off_, int64_t(out) * spec_.side_dim, std::sqrt(6.0 / (fan + out)));
+        fill(params_.data() + side_off_, int64_t(out) * spec_.side_dim,
+             std::sqrt(6.0 / (fan + out)));
       }
       bias(i).setZero();
     }
@@ -101,7 +103,8 @@ const typename MlpT<S>::Matrix& MlpT<S>::forward(const Matrix& x, const Matrix* 
     const bool side_here = side != nullptr && spec_.side_dim > 0 && i == spec_.side_layer;
     if (ordered) {
       ordered_times(params_.data() + off_[i].w, spec_.sizes[i + 1], in, h.data(), false);
-      if (side_here) ordered_times(params_.data() + side_off_, spec_.sizes[i + 1], *side, h.data(), true);
+      if (side_here)
+        ordered_times(params_.data() + side_off_, spec_.sizes[i + 1], *side, h.data(), true);
     } else {
       h.noalias() = weight(i) * in;
       if (side_here) h.noalias() += side_weight() * (*side);
@@ -157,14 +160,20 @@ void MlpT<S>::backward(const Matrix& x, const Matrix* side, const Matrix& dout,
     }
     if (side_here && dside != nullptr) {
       dside->resize(spec_.side_dim, batch);
-      if (ordered) ordered_transposed_times(params_.data() + side_off_, out, spec_.side_dim, d, *dside);
-      else dside->noalias() = side_weight().transpose() * d;
+      if (ordered) {
+        ordered_transposed_times(params_.data() + side_off_, out, spec_.side_dim, d, *dside);
+      } else {
+        dside->noalias() = side_weight().transpose() * d;
+      }
     }
     Matrix* through = i > lowest ? &cache.g[i - 1] : (i == 0 ? dx : nullptr);
     if (through != nullptr) {  // the gradient w.r.t. this layer's input
       through->resize(spec_.sizes[i], batch);
-      if (ordered) ordered_transposed_times(params_.data() + off_[i].w, out, spec_.sizes[i], d, *through);
-      else through->noalias() = weight(i).transpose() * d;
+      if (ordered) {
+        ordered_transposed_times(params_.data() + off_[i].w, out, spec_.sizes[i], d, *through);
+      } else {
+        through->noalias() = weight(i).transpose() * d;
+      }
     }
   }
 }

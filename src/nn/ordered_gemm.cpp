@@ -14,7 +14,8 @@
 // Every function of a region compiled for an instruction set beyond the build's (GCC's and
 // clang's spellings).
 #if defined(__clang__)
-#define CDDS_TARGET_BEGIN(isa) _Pragma(CDDS_STR(clang attribute push(__attribute__((target(isa))), apply_to = function)))
+#define CDDS_TARGET_BEGIN(isa) \
+  _Pragma(CDDS_STR(clang attribute push(__attribute__((target(isa))), apply_to = function)))
 #define CDDS_TARGET_END _Pragma("clang attribute pop")
 #else
 #define CDDS_TARGET_BEGIN(isa) _Pragma("GCC push_options") _Pragma(CDDS_STR(GCC target(isa)))

@@ -64,7 +64,8 @@ void last_rows(int nv, int rows, int n, int k, const float* a, int lda, const fl
                std::ptrdiff_t b_row, std::ptrdiff_t b_col, float* c, int ldc, bool accumulate) {
   if constexpr (NV > 0) {
     constexpr int kCols = NV == 1 ? kNR1 : kNR;
-    if (nv == NV) row_block<NV, kCols, true>(rows, n, k, a, lda, b, b_row, b_col, c, ldc, accumulate);
+    if (nv == NV)
+      row_block<NV, kCols, true>(rows, n, k, a, lda, b, b_row, b_col, c, ldc, accumulate);
     else last_rows<NV - 1>(nv, rows, n, k, a, lda, b, b_row, b_col, c, ldc, accumulate);
   }
 }

@@ -26,10 +26,11 @@ TEST(BenchTd3Cli, HiddenLayersProfileAndPeak) {
   }
   EXPECT_NE(r.output.find("10 of 20 ran them"), std::string::npos) << r.output;  // delay 2
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(r.output, m,
-                                std::regex("peak: 256\\^3 sgemm \\((OpenBLAS|Eigen)\\) on 1 threads "
-                                           "([0-9.]+) GFLOP/s, ordered_gemm in L1 \\([a-z0-9]+\\) "
-                                           "([0-9.]+) GFLOP/s; this is [0-9]+ % of the higher")))
+  ASSERT_TRUE(
+      std::regex_search(r.output, m,
+                        std::regex("peak: 256\\^3 sgemm \\((OpenBLAS|Eigen)\\) on 1 threads "
+                                   "([0-9.]+) GFLOP/s, ordered_gemm in L1 \\([a-z0-9]+\\) "
+                                   "([0-9.]+) GFLOP/s; this is [0-9]+ % of the higher")))
       << r.output;
   EXPECT_GT(std::stod(m[2]), 0.0);
   EXPECT_GT(std::stod(m[3]), 0.0);
@@ -40,7 +41,8 @@ TEST(BenchTd3Cli, OrderedProductsNameTheirInstructionSet) {
   const auto r = run_cdds("bench td3 --preset small --hidden 24 --batch 16 --iters 4 --runs 1 "
                           "--threads 1 --products ordered --peak-n 0");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_TRUE(std::regex_search(r.output, std::regex("products ordered on (avx512|avx2|portable)\n")))
+  EXPECT_TRUE(
+      std::regex_search(r.output, std::regex("products ordered on (avx512|avx2|portable)\n")))
       << r.output;
   const auto bad = run_cdds("bench td3 --products blas --iters 1 --runs 1 --peak-n 0");
   EXPECT_EQ(bad.exit_code, 2) << bad.output;

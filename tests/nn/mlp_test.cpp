@@ -214,8 +214,8 @@ TEST(MlpForward, MatchesAHandComputation) {
 namespace {
 
 // One forward and full backward of a float network; returns [output; grads; dx; dside].
-Eigen::VectorXf float_pass(const MlpSpec& spec, const Eigen::MatrixXf& x, const Eigen::MatrixXf& side,
-                           const Eigen::MatrixXf& r) {
+Eigen::VectorXf float_pass(const MlpSpec& spec, const Eigen::MatrixXf& x,
+                           const Eigen::MatrixXf& side, const Eigen::MatrixXf& r) {
   Rng rng(9);
   MlpT<float> net(spec);
   net.init(rng);
@@ -236,8 +236,9 @@ TEST(MlpProducts, OrderedProductsComputeWhatEigensDo) {
   // A critic with its action at the second layer (the paper's) and one at the first, each
   // with widths off the vector sizes: the ordered pass agrees with Eigen's to float rounding.
   for (const int side_layer : {0, 1}) {
-    MlpSpec spec = make({7, 37, 19, 1}, {Activation::kRelu, Activation::kTanh, Activation::kIdentity},
-                        2, side_layer);
+    MlpSpec spec =
+        make({7, 37, 19, 1}, {Activation::kRelu, Activation::kTanh, Activation::kIdentity}, 2,
+             side_layer);
     Rng rng(4);
     const Eigen::MatrixXf x = random_matrix(rng, 7, 45).cast<float>();
     const Eigen::MatrixXf side = random_matrix(rng, 2, 45).cast<float>();

@@ -75,11 +75,13 @@ TEST(OrderedGemm, EveryInstructionSetGivesThePortableBits) {
           s += p;
           mag += std::abs(p);
         }
-        ASSERT_NEAR(want[size_t(j) * c.ldc + i], s, 1e-5 * (1 + mag)) << c.m << "x" << c.n << "x" << c.k;
+        ASSERT_NEAR(want[size_t(j) * c.ldc + i], s, 1e-5 * (1 + mag))
+            << c.m << "x" << c.n << "x" << c.k;
       }
     // The padding between columns of C is never written.
     for (int j = 0; j < c.n; ++j)
-      for (int i = c.m; i < c.ldc; ++i) ASSERT_EQ(want[size_t(j) * c.ldc + i], c0[size_t(j) * c.ldc + i]);
+      for (int i = c.m; i < c.ldc; ++i)
+        ASSERT_EQ(want[size_t(j) * c.ldc + i], c0[size_t(j) * c.ldc + i]);
     for (const char* isa : {"avx512", "avx2"}) {
       std::vector<float> got = c0;
       if (!ordered_gemm_on(isa, c.m, c.n, c.k, a.data(), c.lda, b.data(), b_row, b_col, got.data(),
