@@ -36,9 +36,10 @@ env:
     mix: {wanderer: 0, pilot: 1}
 networks:
   preset: small
-  products: ordered              # summed in one order, AVX-512 where the CPU has it: 1.6x the
-                                 # speed of `eigen`, which trains policies/cdds_default.h5
-                                 # (docs/td3.md "Ordered products", docs/training.md "Fifteenth pass")
+  products: ordered              # summed in one order, AVX-512 where the CPU has it: there 1.6x
+                                 # the speed of `eigen`, which policies/cdds_default.h5 was
+                                 # trained with (docs/td3.md "Ordered products", docs/training.md
+                                 # "Fifteenth pass")
   actor: {hidden: [128, 128]}
   critic: {hidden: [128, 128]}
 td3:
