@@ -14,11 +14,14 @@ namespace {
 template <class S>
 constexpr bool kCanOrder = std::is_same_v<S, float>;
 
-// C (m x x.cols()) = or += A (m x x.rows()) x.
+// C (m x x.cols()) = or += A (m x x.rows()) x, then + bias and max(0, .) if `bias` is given
+// (the layer's last product, its activation relu when `relu`).
 template <class S, class M>
-void ordered_times(const S* a, int m, const M& x, S* c, bool accumulate) {
+void ordered_times(const S* a, int m, const M& x, S* c, bool accumulate,
+                   const S* bias = nullptr, bool relu = false) {
   if constexpr (kCanOrder<S>)
-    ordered_gemm(m, int(x.cols()), int(x.rows()), a, m, x.data(), 1, x.rows(), c, m, accumulate);
+    ordered_gemm_bias(m, int(x.cols()), int(x.rows()), a, m, x.data(), 1, x.rows(), c, m,
+                      accumulate, bias, relu);
 }
 
 // C (d.rows() x x.rows()) = d x^T: a weight gradient, summed over the batch.
@@ -101,6 +104,17 @@ const typename MlpT<S>::Matrix& MlpT<S>::forward(const Matrix& x, const Matrix* 
     Matrix& h = cache.h[i];
     h.resize(spec_.sizes[i + 1], batch);
     const bool side_here = side != nullptr && spec_.side_dim > 0 && i == spec_.side_layer;
+    const Activation act = spec_.activations[i];
+    if (ordered && act != Activation::kTanh) {
+      // The bias and ReLU in the last product's own pass over h: the bits of the pass below.
+      const S* b = params_.data() + off_[i].b;
+      const bool relu = act == Activation::kRelu;
+      const int out = spec_.sizes[i + 1];
+      ordered_times(params_.data() + off_[i].w, out, in, h.data(), false, side_here ? nullptr : b,
+                    relu);
+      if (side_here) ordered_times(params_.data() + side_off_, out, *side, h.data(), true, b, relu);
+      continue;
+    }
     if (ordered) {
       ordered_times(params_.data() + off_[i].w, spec_.sizes[i + 1], in, h.data(), false);
       if (side_here)
@@ -109,7 +123,7 @@ const typename MlpT<S>::Matrix& MlpT<S>::forward(const Matrix& x, const Matrix* 
       h.noalias() = weight(i) * in;
       if (side_here) h.noalias() += side_weight() * (*side);
     }
-    switch (spec_.activations[i]) {  // the bias and the activation in one pass over h
+    switch (act) {  // the bias and the activation in one pass over h
       case Activation::kIdentity: h.colwise() += bias(i); break;
       case Activation::kRelu: h = (h.colwise() + bias(i)).cwiseMax(S(0)); break;
       case Activation::kTanh: h = (h.colwise() + bias(i)).array().tanh(); break;

@@ -27,14 +27,28 @@ namespace cdds::nn {
 
 namespace {
 
+// What follows the sums: start from C or from 0, then optionally + bias[i] and max(0, .).
+struct Finish {
+  bool accumulate = false;
+  const float* bias = nullptr;  // m entries, or none
+  bool relu = false;
+  // The same for the rows from i on.
+  Finish rows(int i) const { return {accumulate, bias != nullptr ? bias + i : nullptr, relu}; }
+};
+
+// max(0, x) as Eigen's cwiseMax(0) and std::max(x, 0) give it: x itself when x is -0 or NaN.
+inline float relu(float x) { return 0.0f > x ? 0.0f : x; }
+
 // The definition of the order: what every vector path must reproduce bit for bit.
 void gemm_portable(int m, int n, int k, const float* a, int lda, const float* b,
-                   std::ptrdiff_t b_row, std::ptrdiff_t b_col, float* c, int ldc, bool accumulate) {
+                   std::ptrdiff_t b_row, std::ptrdiff_t b_col, float* c, int ldc, Finish fin) {
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < m; ++i) {
-      float s = accumulate ? c[std::ptrdiff_t(j) * ldc + i] : 0.0f;
+      float s = fin.accumulate ? c[std::ptrdiff_t(j) * ldc + i] : 0.0f;
       for (int kk = 0; kk < k; ++kk)
         s = std::fma(a[std::ptrdiff_t(kk) * lda + i], b[kk * b_row + j * b_col], s);
+      if (fin.bias != nullptr) s = s + fin.bias[i];
+      if (fin.bias != nullptr && fin.relu) s = relu(s);
       c[std::ptrdiff_t(j) * ldc + i] = s;
     }
 }
@@ -61,6 +75,9 @@ struct V {
   static void store_n(float* p, Reg x, int n) { _mm512_mask_storeu_ps(p, mask(n), x); }
   static Reg broadcast(const float* p) { return _mm512_set1_ps(*p); }
   static Reg fma(Reg x, Reg y, Reg acc) { return _mm512_fmadd_ps(x, y, acc); }
+  static Reg add(Reg x, Reg y) { return _mm512_add_ps(x, y); }
+  // (0 > x) ? 0 : x; the zero-masked form, as GCC 12 warns of _mm512_max_ps's undefined source
+  static Reg relu(Reg x) { return _mm512_maskz_max_ps(0xFFFF, _mm512_setzero_ps(), x); }
 };
 // 4 x 6 accumulators, 4 vectors of A and a broadcast: 29 of the 32 registers (the fastest of
 // 2x8, 2x12, 3x8, 4x4 and 4x6 at 128 x 64 x 128, 199 GFLOP/s on one core of an AMD EPYC); a
@@ -85,6 +102,8 @@ struct V {
   static void store_n(float* p, Reg x, int n) { _mm256_maskstore_ps(p, mask(n), x); }
   static Reg broadcast(const float* p) { return _mm256_set1_ps(*p); }
   static Reg fma(Reg x, Reg y, Reg acc) { return _mm256_fmadd_ps(x, y, acc); }
+  static Reg add(Reg x, Reg y) { return _mm256_add_ps(x, y); }
+  static Reg relu(Reg x) { return _mm256_max_ps(_mm256_setzero_ps(), x); }  // (0 > x) ? 0 : x
 };
 // 3 x 4 accumulators, 3 vectors of A and a broadcast: the 16 registers.
 constexpr int kNV = 3, kNR = 4, kNR1 = 8;
@@ -126,9 +145,9 @@ CDDS_TARGET_END
 namespace {
 
 using GemmFn = void (*)(int, int, int, const float*, int, const float*, std::ptrdiff_t,
-                        std::ptrdiff_t, float*, int, bool);
+                        std::ptrdiff_t, float*, int, Finish);
 using FewRowsFn = void (*)(int, int, int, const float*, int, const float*, std::ptrdiff_t, float*,
-                           int, bool);
+                           int, Finish);
 using TransposeFn = void (*)(const float*, int, int, int, float*, int);
 
 // One instruction set's functions; few_rows is null where the general tiles serve as well.
@@ -175,15 +194,15 @@ const Path& chosen() {
 }
 
 void run(const Path& p, int m, int n, int k, const float* a, int lda, const float* b,
-         std::ptrdiff_t b_row, std::ptrdiff_t b_col, float* c, int ldc, bool accumulate) {
+         std::ptrdiff_t b_row, std::ptrdiff_t b_col, float* c, int ldc, Finish fin) {
   if (m > kFewRows || p.few_rows == nullptr) {
-    p.gemm(m, n, k, a, lda, b, b_row, b_col, c, ldc, accumulate);
+    p.gemm(m, n, k, a, lda, b, b_row, b_col, c, ldc, fin);
     return;
   }
   // The few-rows route reads B's rows as vectors: B itself if they are contiguous, else its
   // transpose in a buffer of this thread.
   if (b_col == 1) {
-    p.few_rows(m, n, k, a, lda, b, b_row, c, ldc, accumulate);
+    p.few_rows(m, n, k, a, lda, b, b_row, c, ldc, fin);
     return;
   }
   thread_local std::vector<float> bt;
@@ -195,14 +214,20 @@ void run(const Path& p, int m, int n, int k, const float* a, int lda, const floa
     for (int kk = 0; kk < k; ++kk)
       for (int j = 0; j < n; ++j) bt[j + std::size_t(kk) * ldt] = b[kk * b_row + j * b_col];
   }
-  p.few_rows(m, n, k, a, lda, bt.data(), ldt, c, ldc, accumulate);
+  p.few_rows(m, n, k, a, lda, bt.data(), ldt, c, ldc, fin);
 }
 
 }  // namespace
 
 void ordered_gemm(int m, int n, int k, const float* a, int lda, const float* b,
                   std::ptrdiff_t b_row, std::ptrdiff_t b_col, float* c, int ldc, bool accumulate) {
-  run(chosen(), m, n, k, a, lda, b, b_row, b_col, c, ldc, accumulate);
+  run(chosen(), m, n, k, a, lda, b, b_row, b_col, c, ldc, {accumulate});
+}
+
+void ordered_gemm_bias(int m, int n, int k, const float* a, int lda, const float* b,
+                       std::ptrdiff_t b_row, std::ptrdiff_t b_col, float* c, int ldc,
+                       bool accumulate, const float* bias, bool relu) {
+  run(chosen(), m, n, k, a, lda, b, b_row, b_col, c, ldc, {accumulate, bias, relu});
 }
 
 void ordered_gemm_at(int m, int n, int k, const float* a, int lda, const float* b,
@@ -213,17 +238,17 @@ void ordered_gemm_at(int m, int n, int k, const float* a, int lda, const float* 
   thread_local std::vector<float> at;
   if (at.size() < std::size_t(ldt) * std::size_t(k)) at.resize(std::size_t(ldt) * k);
   p.transpose(a, k, m, lda, at.data(), ldt);
-  run(p, m, n, k, at.data(), ldt, b, b_row, b_col, c, ldc, accumulate);
+  run(p, m, n, k, at.data(), ldt, b, b_row, b_col, c, ldc, {accumulate});
 }
 
 const char* ordered_gemm_isa() { return chosen().isa; }
 
 bool ordered_gemm_on(const char* isa, int m, int n, int k, const float* a, int lda, const float* b,
                      std::ptrdiff_t b_row, std::ptrdiff_t b_col, float* c, int ldc,
-                     bool accumulate) {
+                     bool accumulate, const float* bias, bool relu) {
   const Path p = path(isa);
   if (p.gemm == nullptr) return false;
-  run(p, m, n, k, a, lda, b, b_row, b_col, c, ldc, accumulate);
+  run(p, m, n, k, a, lda, b, b_row, b_col, c, ldc, {accumulate, bias, relu});
   return true;
 }
 

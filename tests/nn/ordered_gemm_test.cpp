@@ -1,9 +1,11 @@
 // nn::ordered_gemm: every instruction set gives the same bits as the portable definition of the
-// order, the products are right (against double sums), and A^T B equals the product with an
-// explicitly transposed A.
+// order, the products are right (against double sums), A^T B equals the product with an
+// explicitly transposed A, and the bias and ReLU pass gives the bits of Eigen's separate one.
 #include "cdds/nn/ordered_gemm.hpp"
 
 #include <gtest/gtest.h>
+
+#include <Eigen/Core>
 
 #include <cmath>
 #include <cstring>
@@ -126,4 +128,38 @@ TEST(OrderedGemm, AnUnknownInstructionSetIsRefused) {
   EXPECT_EQ(c, 3.0f);
   EXPECT_TRUE(ordered_gemm_on("portable", 1, 1, 1, &a, 1, &b, 1, 1, &c, 1, true));
   EXPECT_EQ(c, 5.0f);
+}
+
+TEST(OrderedGemm, TheBiasAndReluPassGivesTheBitsOfASeparatePass) {
+  // ordered_gemm_bias (a layer's bias and ReLU in the product's last pass) against the product
+  // followed by Eigen's pass, h = (h + b).cwiseMax(0), on every instruction set; with -0 and
+  // negative sums among the outputs.
+  std::mt19937 g(5);
+  for (const Case& c : cases()) {
+    const std::vector<float> a = random_vector(g, size_t(c.lda) * std::max(c.k, 1));
+    const std::vector<float> b =
+        random_vector(g, size_t(c.ldb) * (c.b_transposed ? std::max(c.k, 1) : c.n));
+    std::vector<float> bias = random_vector(g, size_t(c.m));
+    bias[0] = -0.0f;
+    const std::vector<float> c0 = random_vector(g, size_t(c.ldc) * c.n);
+    const std::ptrdiff_t b_row = c.b_transposed ? c.ldb : 1, b_col = c.b_transposed ? 1 : c.ldb;
+    for (const bool relu : {false, true}) {
+      std::vector<float> want = c0;
+      ordered_gemm_on("portable", c.m, c.n, c.k, a.data(), c.lda, b.data(), b_row, b_col,
+                      want.data(), c.ldc, c.accumulate);
+      Eigen::Map<Eigen::MatrixXf, 0, Eigen::OuterStride<>> w(want.data(), c.m, c.n,
+                                                            Eigen::OuterStride<>(c.ldc));
+      const Eigen::Map<const Eigen::VectorXf> bv(bias.data(), c.m);
+      if (relu) w = (w.colwise() + bv).cwiseMax(0.0f);
+      else w.colwise() += bv;
+      for (const char* isa : {"portable", "avx512", "avx2"}) {
+        std::vector<float> got = c0;
+        if (!ordered_gemm_on(isa, c.m, c.n, c.k, a.data(), c.lda, b.data(), b_row, b_col,
+                             got.data(), c.ldc, c.accumulate, bias.data(), relu))
+          continue;
+        ASSERT_EQ(std::memcmp(got.data(), want.data(), sizeof(float) * got.size()), 0)
+            << isa << " " << c.m << "x" << c.n << "x" << c.k << (relu ? " relu" : "");
+      }
+    }
+  }
 }

@@ -16,6 +16,13 @@ namespace cdds::nn {
 void ordered_gemm(int m, int n, int k, const float* a, int lda, const float* b,
                   std::ptrdiff_t b_row, std::ptrdiff_t b_col, float* c, int ldc, bool accumulate);
 
+// The same, then C(i, j) = C(i, j) + bias[i] and, if relu, max(0, C(i, j)) (x itself for -0 and
+// NaN, as Eigen's cwiseMax(0)): a layer's bias and activation in the product's last pass, with
+// the bits of the separate pass.
+void ordered_gemm_bias(int m, int n, int k, const float* a, int lda, const float* b,
+                       std::ptrdiff_t b_row, std::ptrdiff_t b_col, float* c, int ldc,
+                       bool accumulate, const float* bias, bool relu);
+
 // The same with the transpose of A: C = or += A^T B, A (k x m, column-major, lda). A is first
 // transposed into a buffer of the calling thread (allocated on its first use).
 void ordered_gemm_at(int m, int n, int k, const float* a, int lda, const float* b,
@@ -25,10 +32,11 @@ void ordered_gemm_at(int m, int n, int k, const float* a, int lda, const float* 
 // The instruction set ordered_gemm runs on this CPU: "avx512", "avx2" or "portable".
 const char* ordered_gemm_isa();
 
-// For tests: the same product on a named path ("avx512", "avx2", "portable"); false (and C
-// untouched) if this CPU or build lacks it.
+// For tests: the same product (with ordered_gemm_bias's bias and relu when bias is given) on a
+// named path ("avx512", "avx2", "portable"); false (and C untouched) if this CPU or build lacks
+// it.
 bool ordered_gemm_on(const char* isa, int m, int n, int k, const float* a, int lda, const float* b,
                      std::ptrdiff_t b_row, std::ptrdiff_t b_col, float* c, int ldc,
-                     bool accumulate);
+                     bool accumulate, const float* bias = nullptr, bool relu = false);
 
 }  // namespace cdds::nn
