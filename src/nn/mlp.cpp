@@ -105,20 +105,17 @@ const typename MlpT<S>::Matrix& MlpT<S>::forward(const Matrix& x, const Matrix* 
     h.resize(spec_.sizes[i + 1], batch);
     const bool side_here = side != nullptr && spec_.side_dim > 0 && i == spec_.side_layer;
     const Activation act = spec_.activations[i];
-    if (ordered && act != Activation::kTanh) {
-      // The bias and ReLU in the last product's own pass over h: the bits of the pass below.
-      const S* b = params_.data() + off_[i].b;
+    if (ordered) {
+      // The bias and ReLU (or the bias alone) in the last product's own pass over h, with the
+      // bits of the pass below; tanh layers keep that pass.
+      const bool fused = act != Activation::kTanh;
+      const S* b = fused ? params_.data() + off_[i].b : nullptr;
       const bool relu = act == Activation::kRelu;
       const int out = spec_.sizes[i + 1];
       ordered_times(params_.data() + off_[i].w, out, in, h.data(), false, side_here ? nullptr : b,
                     relu);
       if (side_here) ordered_times(params_.data() + side_off_, out, *side, h.data(), true, b, relu);
-      continue;
-    }
-    if (ordered) {
-      ordered_times(params_.data() + off_[i].w, spec_.sizes[i + 1], in, h.data(), false);
-      if (side_here)
-        ordered_times(params_.data() + side_off_, spec_.sizes[i + 1], *side, h.data(), true);
+      if (fused) continue;
     } else {
       h.noalias() = weight(i) * in;
       if (side_here) h.noalias() += side_weight() * (*side);
