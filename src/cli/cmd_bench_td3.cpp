@@ -41,6 +41,7 @@ struct BenchTd3Options {
   uint64_t seed = 1;             // weights and data; default 1
   bool profile = false;          // per-phase times
   int peak_n = 2048;             // the peak's sgemm size (n x n x n); 0 = no peak; default 2048
+  int64_t fill = 10000;          // transitions in the replay buffer sampled from; default 10,000
 };
 
 double median(std::vector<double> v) {
@@ -139,7 +140,7 @@ void run_bench_td3(const BenchTd3Options& o) {
   rl::Td3Config cfg;
   cfg.batch_size = o.batch;
   rl::Td3 td3(cfg, nets, obs_dim, act_dim, o.seed);
-  const int64_t fill = std::max<int64_t>(10000, o.batch);
+  const int64_t fill = std::max<int64_t>(o.fill, o.batch);
   rl::ReplayBuffer buf(obs_dim, act_dim, fill, derive_seed(o.seed, 7));
   Rng rng(derive_seed(o.seed, 8));
   Eigen::VectorXf s(obs_dim), a(act_dim), s2(obs_dim);
@@ -155,9 +156,10 @@ void run_bench_td3(const BenchTd3Options& o) {
     td3.update(batch);
   }
   const double flop_per_iter = 2.0 * double(rl::Td3::iteration_macs(nets, cfg.policy_delay, o.batch));
-  std::printf("bench td3: preset %s%s, obs %d, batch %d, %d threads, %d x %d iterations\n",
+  std::printf("bench td3: preset %s%s, obs %d, batch %d, %d threads, %d x %d iterations, "
+              "%lld transitions in the buffer\n",
               o.preset.c_str(), o.hidden.empty() ? "" : " with --hidden", obs_dim, o.batch,
-              threads, o.runs, o.iters);
+              threads, o.runs, o.iters, static_cast<long long>(fill));
   std::printf("  actor  %s\n  critic %s (x2)\n", nets.actor.describe().c_str(),
               nets.critic.describe().c_str());
   std::printf("  products %s%s\n", o.products.c_str(),
@@ -292,6 +294,10 @@ void register_bench_td3(CLI::App& bench) {
       ->check(CLI::IsMember({"eigen", "ordered"}))
       ->capture_default_str();
   c->add_flag("--profile", o->profile, "Per-phase time of an iteration");
+  c->add_option("--fill", o->fill,
+                 "Transitions in the replay buffer (training's 1,000,000 misses the caches)")
+      ->check(CLI::Range(int64_t(1), int64_t(1) << 24))
+      ->capture_default_str();
   c->add_option("--peak-n", o->peak_n, "Size of the sgemm measuring the fp32 peak (0 = none)")
       ->check(CLI::Range(0, 16384))
       ->capture_default_str();

@@ -9,17 +9,34 @@ Adam::Adam(const AdamSpec& spec, Eigen::Index num_params) : spec_(spec) {
   v_.setZero(num_params);
 }
 
-void Adam::step(Eigen::Ref<Eigen::VectorXf> params, const Eigen::Ref<const Eigen::VectorXf>& grads) {
-  ++t_;
-  const float b1 = static_cast<float>(spec_.beta1), b2 = static_cast<float>(spec_.beta2);
-  const double bias1 = 1.0 - std::pow(spec_.beta1, double(t_));
-  const double bias2 = 1.0 - std::pow(spec_.beta2, double(t_));
-  const float step_size = static_cast<float>(spec_.lr / bias1);
+namespace {
+
+// The step's formula on whole vectors or on ranges of them (Eigen segments).
+template <class P, class G, class M>
+void adam_formula(const AdamSpec& spec, int64_t t, P&& params, const G& grads, M&& m, M&& v) {
+  const float b1 = static_cast<float>(spec.beta1), b2 = static_cast<float>(spec.beta2);
+  const double bias1 = 1.0 - std::pow(spec.beta1, double(t));
+  const double bias2 = 1.0 - std::pow(spec.beta2, double(t));
+  const float step_size = static_cast<float>(spec.lr / bias1);
   const float inv_sqrt_bias2 = static_cast<float>(1.0 / std::sqrt(bias2));
-  const float eps = static_cast<float>(spec_.eps);
-  m_ = b1 * m_ + (1.f - b1) * grads;
-  v_ = b2 * v_ + (1.f - b2) * grads.cwiseProduct(grads);
-  params.array() -= step_size * m_.array() / (v_.array().sqrt() * inv_sqrt_bias2 + eps);
+  const float eps = static_cast<float>(spec.eps);
+  m = b1 * m + (1.f - b1) * grads;
+  v = b2 * v + (1.f - b2) * grads.cwiseProduct(grads);
+  params.array() -= step_size * m.array() / (v.array().sqrt() * inv_sqrt_bias2 + eps);
+}
+
+}  // namespace
+
+void Adam::step(Eigen::Ref<Eigen::VectorXf> params, const Eigen::Ref<const Eigen::VectorXf>& grads) {
+  begin_step();
+  adam_formula(spec_, t_, params, grads, m_, v_);
+}
+
+void Adam::step_range(Eigen::Ref<Eigen::VectorXf> params,
+                      const Eigen::Ref<const Eigen::VectorXf>& grads, Eigen::Index begin,
+                      Eigen::Index count) {
+  adam_formula(spec_, t_, params.segment(begin, count), grads.segment(begin, count),
+               m_.segment(begin, count), v_.segment(begin, count));
 }
 
 void Adam::visit(StateVisitor& v, const std::string& prefix) {

@@ -72,6 +72,14 @@ void by_halves(bool two, Eigen::Index n, F&& block) {
                [&] { block(1, n / 2, n - n / 2); });
 }
 
+// range(begin, count) over the two halves of n parameters, side by side when `two`, cut at a
+// multiple of Adam::kRangeAlign so that each half's elementwise steps give the whole's bits.
+template <class F>
+void by_aligned_halves(bool two, Eigen::Index n, F&& range) {
+  const Eigen::Index cut = (n / 2) / nn::Adam::kRangeAlign * nn::Adam::kRangeAlign;
+  side_by_side(two, [&] { range(Eigen::Index(0), cut); }, [&] { range(cut, n - cut); });
+}
+
 }  // namespace
 
 void Td3::compute_target(const Batch& b, Eigen::Matrix<float, 1, Eigen::Dynamic>& y) {
@@ -204,15 +212,22 @@ UpdateStats Td3::update(const Batch& b) {
     });
     clock.lap(&prof.actor);
     stats.actor_loss = double(part_loss[0]) + double(part_loss[1]);
-    //    One thread: the step split over the parameters' halves on two threads trained other
-    //    weights (8th digit after 600 updates); likeliest cause, GCC contracting Eigen's packet
-    //    products and sums into FMAs (-ffp-contract=fast, its C++ default) as the code around
-    //    them allows, so that one formula on a segment rounds differently.
-    actor_.grads() = part_[0].grads + part_[1].grads;
-    if (config_.max_grad_norm > 0)
+    //    The gradient's parts summed, Adam's step and the soft update, on the parameters' two
+    //    halves side by side (cut where each half's elementwise loops give the whole's bits);
+    //    clipping needs the whole gradient's norm first.
+    const bool clip = config_.max_grad_norm > 0;
+    if (clip) {
+      actor_.grads() = part_[0].grads + part_[1].grads;
       nn::clip_grad_norm(actor_.grads(), no_grads_, config_.max_grad_norm);
-    actor_opt_.step(actor_.params(), actor_.grads());
-    soft_update(actor_, actor_target_);
+    }
+    actor_opt_.begin_step();
+    by_aligned_halves(twin, actor_.params().size(), [&](Eigen::Index begin, Eigen::Index count) {
+      if (!clip)
+        actor_.grads().segment(begin, count) =
+            part_[0].grads.segment(begin, count) + part_[1].grads.segment(begin, count);
+      actor_opt_.step_range(actor_.params(), actor_.grads(), begin, count);
+      soft_update(actor_, actor_target_, begin, count);
+    });
     clock.lap(&prof.actor_adam);
     ++prof.actor_updates;
     stats.actor_updated = true;
@@ -225,6 +240,13 @@ UpdateStats Td3::update(const Batch& b) {
 void Td3::soft_update(const nn::Mlp& net, nn::Mlp& target) const {
   const float tau = static_cast<float>(config_.tau);
   target.params() = tau * net.params() + (1.f - tau) * target.params();
+}
+
+void Td3::soft_update(const nn::Mlp& net, nn::Mlp& target, Eigen::Index begin,
+                      Eigen::Index count) const {
+  const float tau = static_cast<float>(config_.tau);
+  target.params().segment(begin, count) =
+      tau * net.params().segment(begin, count) + (1.f - tau) * target.params().segment(begin, count);
 }
 
 namespace {

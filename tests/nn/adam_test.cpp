@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 using cdds::nn::Adam;
 using cdds::nn::AdamSpec;
@@ -46,4 +47,31 @@ TEST(Adam, ClipGradNormScalesTheJointNorm) {
   c << 0.5f;
   cdds::nn::clip_grad_norm(c, empty, 1.0);
   EXPECT_EQ(c[0], 0.5f);  // under the limit: untouched
+}
+
+// Td3 splits the actor's step over two threads at a multiple of kRangeAlign: every size from
+// one vector's worth to the actors' (20,098 parameters, a 2-element tail), steps 1-3, and
+// cuts at each aligned place give step()'s bits for the parameters and both moments.
+TEST(Adam, RangesCutAtAlignedPlacesGiveTheWholeStepsBits) {
+  const Eigen::Index align = Adam::kRangeAlign;
+  for (Eigen::Index n : {Eigen::Index(17), Eigen::Index(64), Eigen::Index(133), Eigen::Index(1000),
+                         Eigen::Index(20098)}) {
+    for (Eigen::Index cut = 0; cut <= n; cut += (n > 200 ? 37 * align : align)) {
+      Eigen::VectorXf p = Eigen::VectorXf::Random(n), q = p;
+      Adam whole(AdamSpec{}, n), split(AdamSpec{}, n);
+      for (int t = 0; t < 3; ++t) {
+        const Eigen::VectorXf g = Eigen::VectorXf::Random(n) * float(t + 1);
+        whole.step(p, g);
+        split.begin_step();
+        split.step_range(q, g, cut, n - cut);  // the halves in either order
+        split.step_range(q, g, 0, cut);
+      }
+      ASSERT_EQ(0, std::memcmp(p.data(), q.data(), sizeof(float) * size_t(n))) << n << " " << cut;
+      ASSERT_EQ(0, std::memcmp(whole.first_moment().data(), split.first_moment().data(),
+                               sizeof(float) * size_t(n)));
+      ASSERT_EQ(0, std::memcmp(whole.second_moment().data(), split.second_moment().data(),
+                               sizeof(float) * size_t(n)));
+      EXPECT_EQ(split.steps(), 3);
+    }
+  }
 }

@@ -26,6 +26,14 @@ class Adam {
   Adam(const AdamSpec& spec, Eigen::Index num_params);
   // One step: updates `params` in place from `grads` (same size as num_params).
   void step(Eigen::Ref<Eigen::VectorXf> params, const Eigen::Ref<const Eigen::VectorXf>& grads);
+  // The same step split into ranges of the parameters, for threads side by side: begin_step()
+  // once, then step_range() once on each range of a partition. Ranges that start at multiples of
+  // kRangeAlign (and end there, or at the end) give step()'s bits: Eigen's vector loop then covers
+  // every element as it does in step().
+  static constexpr Eigen::Index kRangeAlign = 16;
+  void begin_step() { ++t_; }
+  void step_range(Eigen::Ref<Eigen::VectorXf> params, const Eigen::Ref<const Eigen::VectorXf>& grads,
+                  Eigen::Index begin, Eigen::Index count);
 
   const AdamSpec& spec() const { return spec_; }
   int64_t steps() const { return t_; }

@@ -87,6 +87,9 @@ class Td3 {
 
  private:
   void soft_update(const nn::Mlp& net, nn::Mlp& target) const;
+  // The same over the parameters [begin, begin + count) only.
+  void soft_update(const nn::Mlp& net, nn::Mlp& target, Eigen::Index begin,
+                   Eigen::Index count) const;
   void compute_target(const Batch& batch, Eigen::Matrix<float, 1, Eigen::Dynamic>& y, bool twin);
 
   Td3Config config_;
