@@ -150,11 +150,7 @@ void run_bench_td3(const BenchTd3Options& o) {
     for (int i = 0; i < obs_dim; ++i) s2[i] = float(rng.uniform(0.0, 1.0));
     buf.add(s, a, float(rng.uniform(-1.0, 1.0)), s2, rng.uniform() < 0.01, false);
   }
-  rl::Batch batch;
-  for (int w = 0; w < 4; ++w) {  // warm-up: sizes every workspace
-    buf.sample(o.batch, batch, std::min(threads, 2));
-    td3.update(batch);
-  }
+  for (int w = 0; w < 4; ++w) td3.update(buf);  // warm-up: sizes every workspace
   const double flop_per_iter = 2.0 * double(rl::Td3::iteration_macs(nets, cfg.policy_delay, o.batch));
   std::printf("bench td3: preset %s%s, obs %d, batch %d, %d threads, %d x %d iterations, "
               "%lld transitions in the buffer\n",
@@ -168,17 +164,10 @@ void run_bench_td3(const BenchTd3Options& o) {
               flop_per_iter / 1e9, cfg.policy_delay);
   std::vector<double> rates;
   rl::Td3Profile prof;
-  double sampling = 0;
   if (o.profile) td3.set_profile(&prof);
   for (int r = 0; r < o.runs; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < o.iters; ++i) {
-      const auto s0 = std::chrono::steady_clock::now();
-      buf.sample(o.batch, batch, std::min(threads, 2));
-      if (o.profile)
-        sampling += std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
-      td3.update(batch);
-    }
+    for (int i = 0; i < o.iters; ++i) td3.update(buf);  // as the trainer: sample and update
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     rates.push_back(o.iters / sec);
     std::printf("  run %d: %8.2f it/s  %7.1f GFLOP/s\n", r + 1, rates.back(),
@@ -190,13 +179,13 @@ void run_bench_td3(const BenchTd3Options& o) {
   std::printf("median: %.2f it/s, %.1f GFLOP/s\n", med, gflops);
   if (o.profile) {
     const double per = 1e6 / static_cast<double>(prof.updates);  // us per iteration
-    const double total = sampling + prof.target + prof.critic + prof.critic_adam + prof.actor +
+    const double total = prof.sampling + prof.target + prof.critic + prof.critic_adam + prof.actor +
                          prof.actor_adam;
-    std::printf("profile (us per iteration, all runs; the actor phases averaged over every "
-                "iteration, %lld of %lld ran them):\n",
+    std::printf("profile (us per iteration, all runs, thread 0's time; the actor phases averaged "
+                "over every iteration, %lld of %lld ran them):\n",
                 static_cast<long long>(prof.actor_updates), static_cast<long long>(prof.updates));
     for (const auto& [name, t] : std::vector<std::pair<const char*, double>>{
-             {"sampling", sampling},
+             {"sampling", prof.sampling},
              {"target (actor' and twin Q')", prof.target},
              {"critics forward and backward", prof.critic},
              {"critics clip and Adam", prof.critic_adam},

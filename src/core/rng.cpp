@@ -55,6 +55,10 @@ uint64_t Rng::below(uint64_t n) {
 double Rng::normal() {
   const double u1 = 1.0 - uniform();  // (0, 1]: log is finite
   const double u2 = uniform();
+  return box_muller(u1, u2);
+}
+
+double Rng::box_muller(double u1, double u2) {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
 }
 

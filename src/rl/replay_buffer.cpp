@@ -1,5 +1,7 @@
 #include "cdds/rl/replay_buffer.hpp"
 
+#include <omp.h>
+
 #include <cassert>
 
 #include "cdds/core/error.hpp"
@@ -38,6 +40,17 @@ void ReplayBuffer::add_reward(int64_t index, float delta) {
 }
 
 void ReplayBuffer::sample(int batch_size, Batch& out, int threads) {
+  draw(batch_size, out);
+  // Random columns of a buffer of up to 1M transitions: each copy waits on memory, and two
+  // threads wait side by side.
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    gather(out, batch_size * t / nt, batch_size * (t + 1) / nt);
+  }
+}
+
+void ReplayBuffer::draw(int batch_size, Batch& out) {
   assert(size_ > 0);
   out.obs.resize(obs_dim_, batch_size);
   out.act.resize(act_dim_, batch_size);
@@ -46,10 +59,11 @@ void ReplayBuffer::sample(int batch_size, Batch& out, int threads) {
   out.not_done.resize(batch_size);
   picks_.resize(static_cast<size_t>(batch_size));
   for (int64_t& i : picks_) i = static_cast<int64_t>(rng_.below(static_cast<uint64_t>(size_)));
-  // Random columns of a buffer of up to 1M transitions: each copy waits on memory, and two
-  // threads wait side by side.
-#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
-  for (int j = 0; j < batch_size; ++j) {
+}
+
+void ReplayBuffer::gather(Batch& out, int begin, int end) const {
+  assert(end <= static_cast<int>(picks_.size()));
+  for (int j = begin; j < end; ++j) {
     const int64_t i = picks_[static_cast<size_t>(j)];
     out.obs.col(j) = obs_.col(i);
     out.act.col(j) = act_.col(i);

@@ -44,98 +44,74 @@ void Td3::act_batch(const Eigen::MatrixXf& obs, Eigen::MatrixXf& out) const {
 
 namespace {
 
-// The update's threading, and all of it: first() on OpenMP thread 0 and second() on thread 1,
-// side by side, when `two`; else one after the other in that order. Each writes only its own
-// outputs, so the results are the same either way (every product inside is single-threaded).
-// The split is by thread number, not OpenMP sections (which hand sections to whichever thread
-// comes first), so that a network's data stays in the cache of the core that last wrote it.
-template <class F, class G>
-void side_by_side(bool two, F&& first, G&& second) {
+// The update's threading, and all of it. One OpenMP parallel region of two threads runs a whole
+// iteration: a region's start and end cost about 3 us on a 2-core machine, a barrier about 1,
+// and an iteration at 128-128 and batch 128 takes about 230. Inside it, thread 0 and thread 1
+// take their sides in each phase and wait for each other only where one reads what the other
+// wrote. Each side writes only its own outputs and every product is single-threaded, so one
+// thread (each phase's sides one after the other, in order) gives the same bits. The split is
+// by thread number, so that a network's data stays in the cache of the core that last wrote it.
+class Pair {
+ public:
+  Pair(int thread, bool two) : thread_(thread), two_(two) {}
+  bool first() const { return thread_ == 0; }
+  bool two() const { return two_; }
+  // first() on thread 0 and second() on thread 1; one after the other on one thread.
+  template <class F, class G>
+  void sides(F&& first, G&& second) const {
+    if (two_) {
+      if (thread_ == 0) first();
+      else second();
+    } else {
+      first();
+      second();
+    }
+  }
+  // block(part, begin, cols) on the batch's two column blocks, always cut the same way
+  // ([0, n/2) and [n/2, n)): block 0 on thread 0, block 1 on thread 1.
+  template <class F>
+  void halves(Eigen::Index n, F&& block) const {
+    sides([&] { block(0, Eigen::Index(0), n / 2); }, [&] { block(1, n / 2, n - n / 2); });
+  }
+  // range(begin, count) on the two halves of n parameters, cut at a multiple of
+  // Adam::kRangeAlign so that each half's elementwise loops give the whole's bits.
+  template <class F>
+  void aligned_halves(Eigen::Index n, F&& range) const {
+    const Eigen::Index cut = (n / 2) / nn::Adam::kRangeAlign * nn::Adam::kRangeAlign;
+    sides([&] { range(Eigen::Index(0), cut); }, [&] { range(cut, n - cut); });
+  }
+  // Each thread waits until the other has arrived (nothing with one thread).
+  void wait() const {
+    if (two_) {
+#pragma omp barrier
+    }
+  }
+
+ private:
+  int thread_;
+  bool two_;
+};
+
+// body(pair) on two threads side by side when `two`, else on this one.
+template <class Body>
+void with_pair(bool two, Body&& body) {
   if (!two) {
-    first();
-    second();
+    body(Pair(0, false));
     return;
   }
 #pragma omp parallel num_threads(2)
-  {
-    const int thread = omp_get_thread_num();
-    if (thread == 0) first();
-    if (thread == 1 || (thread == 0 && omp_get_num_threads() < 2)) second();  // given 1 thread
-  }
+  body(Pair(omp_get_thread_num(), omp_get_num_threads() > 1));
 }
 
-// block(0, begin, cols) and block(1, ...) over the batch's two column blocks, always cut the
-// same way ([0, n/2) and [n/2, n)), side by side when `two`.
-template <class F>
-void by_halves(bool two, Eigen::Index n, F&& block) {
-  side_by_side(two, [&] { block(0, Eigen::Index(0), n / 2); },
-               [&] { block(1, n / 2, n - n / 2); });
-}
-
-// range(begin, count) over the two halves of n parameters, side by side when `two`, cut at a
-// multiple of Adam::kRangeAlign so that each half's elementwise steps give the whole's bits.
-template <class F>
-void by_aligned_halves(bool two, Eigen::Index n, F&& range) {
-  const Eigen::Index cut = (n / 2) / nn::Adam::kRangeAlign * nn::Adam::kRangeAlign;
-  side_by_side(two, [&] { range(Eigen::Index(0), cut); }, [&] { range(cut, n - cut); });
-}
-
-}  // namespace
-
-void Td3::compute_target(const Batch& b, Eigen::Matrix<float, 1, Eigen::Dynamic>& y) {
-  compute_target(b, y, Eigen::nbThreads() > 1);
-}
-
-void Td3::compute_target(const Batch& b, Eigen::Matrix<float, 1, Eigen::Dynamic>& y, bool twin) {
-  const float noise_sigma = static_cast<float>(config_.target_noise);
-  const float noise_clip = static_cast<float>(config_.noise_clip);
-  const float gamma = static_cast<float>(config_.gamma);
-  // 1. Target action: the target actor at s', plus clipped Gaussian noise, clipped to [-1, 1].
-  //    The batch is cut into two column blocks (two threads if `twin`), always the same way;
-  //    the first block's thread also draws the noise, in column order.
-  const Eigen::Index n = b.next_obs.cols();
-  next_act_.resize(act_dim_, n);
-  target_noise_.resize(act_dim_, n);
-  by_halves(twin, n, [&](int p, Eigen::Index begin, Eigen::Index cols) {
-    if (p == 0)
-      for (Eigen::Index j = 0; j < n; ++j)
-        for (Eigen::Index i = 0; i < act_dim_; ++i)
-          target_noise_(i, j) = std::clamp(
-              noise_sigma * static_cast<float>(noise_rng_.normal()), -noise_clip, noise_clip);
-    if (cols == 0) return;
-    part_[p].obs = b.next_obs.middleCols(begin, cols);
-    next_act_.middleCols(begin, cols) =
-        actor_target_.forward(part_[p].obs, nullptr, part_[p].work.actor);
-  });
-  next_act_ = (next_act_ + target_noise_).unaryExpr([](float a) {
-    return std::clamp(a, -1.f, 1.f);
-  });
-
-  // 2. Clipped double-Q target: y = r + gamma * not_done * min(Q1'(s', a'), Q2'(s', a')),
-  //    or with target_min_weight beta < 1, beta * min + (1 - beta) * max.
-  //    The twin target critics run on two threads if `twin`.
-  side_by_side(twin, [&] { q1_target_.forward(b.next_obs, &next_act_, target_q1_cache_); },
-               [&] { q2_target_.forward(b.next_obs, &next_act_, target_q2_cache_); });
-  const auto& tq1 = target_q1_cache_.h.back();
-  const auto& tq2 = target_q2_cache_.h.back();
-  y.resize(b.reward.size());
-  if (config_.target_min_weight >= 1.0) {
-    y.array() = b.reward.array() + (b.not_done.array() * gamma) * tq1.array().min(tq2.array());
-  } else {
-    const float beta = static_cast<float>(config_.target_min_weight);
-    y.array() = b.reward.array() + (b.not_done.array() * gamma) *
-                                       (beta * tq1.array().min(tq2.array()) +
-                                        (1.f - beta) * tq1.array().max(tq2.array()));
-  }
-}
-
-namespace {
-
-// Adds the time since the last lap to *slot when profiling (profile != nullptr).
+// Adds the time since the last lap to *slot when profiling (profile != nullptr). Inside a Pair
+// only thread 0 laps: with two threads the phases are thread 0's, its waits included.
 class PhaseClock {
  public:
   explicit PhaseClock(bool on) : on_(on) {
     if (on_) last_ = std::chrono::steady_clock::now();
+  }
+  void lap(const Pair& pair, double* slot) {
+    if (pair.first()) lap(slot);
   }
   void lap(double* slot) {
     if (!on_) return;
@@ -151,87 +127,181 @@ class PhaseClock {
 
 }  // namespace
 
-UpdateStats Td3::update(const Batch& b) {
+void Td3::compute_target(const Batch& b, Eigen::Matrix<float, 1, Eigen::Dynamic>& y) {
+  const int eigen_threads = Eigen::nbThreads();
+  Eigen::setNbThreads(1);
+  draw_target_noise(b.next_obs.cols());
+  with_pair(eigen_threads > 1, [&](const Pair& pair) {
+    pair.halves(b.next_obs.cols(), [&](int p, Eigen::Index begin, Eigen::Index cols) {
+      target_action(b, p, begin, cols);
+    });
+    pair.wait();
+    pair.sides([&] { target_q(0, b); }, [&] { target_q(1, b); });
+    pair.wait();
+  });
+  target_y(b, y);
+  Eigen::setNbThreads(eigen_threads);
+}
+
+void Td3::draw_target_noise(Eigen::Index n) {
+  // The uniforms of normal()'s Box-Muller transform, in its order; the transform itself runs in
+  // target_action(), on the thread of each column block (a log and a cos per element).
+  target_uniforms_.resize(2 * act_dim_ * n);
+  for (Eigen::Index k = 0; k < target_uniforms_.size(); k += 2) {
+    target_uniforms_[k] = 1.0 - noise_rng_.uniform();
+    target_uniforms_[k + 1] = noise_rng_.uniform();
+  }
+  target_noise_.resize(act_dim_, n);
+  next_act_.resize(act_dim_, n);
+}
+
+void Td3::target_action(const Batch& b, int p, Eigen::Index begin, Eigen::Index cols) {
+  const float noise_sigma = static_cast<float>(config_.target_noise);
+  const float noise_clip = static_cast<float>(config_.noise_clip);
+  for (Eigen::Index j = begin; j < begin + cols; ++j)
+    for (Eigen::Index i = 0; i < act_dim_; ++i) {
+      const Eigen::Index k = 2 * (j * act_dim_ + i);
+      const double z = Rng::box_muller(target_uniforms_[k], target_uniforms_[k + 1]);
+      target_noise_(i, j) = std::clamp(noise_sigma * static_cast<float>(z), -noise_clip, noise_clip);
+    }
+  if (cols == 0) return;
+  part_[p].obs = b.next_obs.middleCols(begin, cols);
+  auto a = next_act_.middleCols(begin, cols);
+  a = actor_target_.forward(part_[p].obs, nullptr, part_[p].work.actor);
+  a = (a + target_noise_.middleCols(begin, cols)).unaryExpr([](float x) {
+    return std::clamp(x, -1.f, 1.f);
+  });
+}
+
+void Td3::target_q(int side, const Batch& b) {
+  if (side == 0) q1_target_.forward(b.next_obs, &next_act_, target_q1_cache_);
+  else q2_target_.forward(b.next_obs, &next_act_, target_q2_cache_);
+}
+
+void Td3::target_y(const Batch& b, Eigen::Matrix<float, 1, Eigen::Dynamic>& y) const {
+  const float gamma = static_cast<float>(config_.gamma);
+  const auto& tq1 = target_q1_cache_.h.back();
+  const auto& tq2 = target_q2_cache_.h.back();
+  y.resize(b.reward.size());
+  if (config_.target_min_weight >= 1.0) {
+    y.array() = b.reward.array() + (b.not_done.array() * gamma) * tq1.array().min(tq2.array());
+  } else {
+    const float beta = static_cast<float>(config_.target_min_weight);
+    y.array() = b.reward.array() + (b.not_done.array() * gamma) *
+                                       (beta * tq1.array().min(tq2.array()) +
+                                        (1.f - beta) * tq1.array().max(tq2.array()));
+  }
+}
+
+UpdateStats Td3::update(const Batch& b) { return update(b, nullptr); }
+
+UpdateStats Td3::update(ReplayBuffer& buffer) {
+  buffer.draw(config_.batch_size, batch_);
+  return update(batch_, &buffer);
+}
+
+// TD3.py's train() step for step; `from`, when given, gathers the batch's columns into `b`
+// (drawn already) on the threads that first read them.
+UpdateStats Td3::update(const Batch& b, const ReplayBuffer* from) {
   UpdateStats stats;
   ++iterations_;
   Td3Profile unused;
   Td3Profile& prof = profile_ != nullptr ? *profile_ : unused;
   PhaseClock clock(profile_ != nullptr);
-  // With two or more Eigen threads the twin critics run side by side; every product is then
+  // With two or more Eigen threads the update runs on two (Pair); every product is then
   // single-threaded (Eigen's own GEMM threading busy-waits, which collapses on a shared machine).
   const bool twin = Eigen::nbThreads() > 1;
   const int eigen_threads = Eigen::nbThreads();
   Eigen::setNbThreads(1);
-  // 1-2. Smoothed target action a' = clip(actor'(s') + clip(noise)) and
-  //      y = r + gamma * not_done * min(Q1'(s', a'), Q2'(s', a')).
-  compute_target(b, y_, twin);
-  clock.lap(&prof.target);
-
-  // 3. Critic step on MSE(Q1, y) + MSE(Q2, y): each critic's term and Adam step on its own
-  //    thread (the terms are independent), the joint gradient-norm clipping in between.
-  float mean_q = 0, loss1 = 0, loss2 = 0;
-  side_by_side(
-      twin, [&] { loss1 = critic_term_backward(q1_, b.obs, b.act, y_, work_.q1, work_.dq1, &mean_q); },
-      [&] {
-        loss2 = critic_term_backward(q2_, b.obs, b.act, y_, work_.q2, work_.dq2,
-                                     static_cast<float*>(nullptr));
-      });
-  clock.lap(&prof.critic);
-  stats.critic_loss = double(loss1) + double(loss2);
-  stats.mean_q = mean_q;
-  if (config_.max_grad_norm > 0)
-    nn::clip_grad_norm(q1_.grads(), q2_.grads(), config_.max_grad_norm);
-  //    Every policy_delay iterations the critics' soft updates (step 4's in TD3.py) follow
-  //    their Adam steps on the same thread: the actor step does not change the critics.
+  const Eigen::Index n = b.obs.cols();
   const bool delayed = iterations_ % config_.policy_delay == 0;
-  side_by_side(
-      twin,
-      [&] {
-        q1_opt_.step(q1_.params(), q1_.grads());
-        if (delayed) soft_update(q1_, q1_target_);
-      },
-      [&] {
-        q2_opt_.step(q2_.params(), q2_.grads());
-        if (delayed) soft_update(q2_, q2_target_);
-      });
-  clock.lap(&prof.critic_adam);
+  const bool clip = config_.max_grad_norm > 0;
+  float mean_q = 0, loss1 = 0, loss2 = 0, part_loss[2] = {0.f, 0.f};
+  draw_target_noise(n);
+  if (delayed) actor_opt_.begin_step();  // the step counter; the step itself is below
+  with_pair(twin, [&](const Pair& pair) {
+    // 1. Target action a' = clip(actor'(s') + clip(noise), -1, 1) on the batch's two halves
+    //    (with two threads each first gathers its half of the sampled columns).
+    if (from != nullptr && !pair.two()) from->gather(batch_, 0, static_cast<int>(n));
+    pair.halves(n, [&](int p, Eigen::Index begin, Eigen::Index cols) {
+      if (from != nullptr && pair.two())
+        from->gather(batch_, static_cast<int>(begin), static_cast<int>(begin + cols));
+      if (from != nullptr) clock.lap(pair, &prof.sampling);
+      target_action(b, p, begin, cols);
+    });
+    pair.wait();
+    // 2. y = r + gamma * not_done * min(Q1'(s', a'), Q2'(s', a')), the twin target critics
+    //    side by side; each side then computes y itself (thread 1 into y2_, the same bits), so
+    //    that neither critic's step below waits for the other's target critic.
+    pair.sides([&] { target_q(0, b); }, [&] { target_q(1, b); });
+    pair.wait();
+    pair.sides([&] { target_y(b, y_); }, [&] { target_y(b, y2_); });
+    clock.lap(pair, &prof.target);
 
-  // 4. Every policy_delay iterations: actor step on -mean Q1(s, actor(s)), then the actor's
-  //    soft update.
-  if (delayed) {
-    //    The two column blocks of the batch contribute their parts of the loss and of the
-    //    gradient side by side; the parts are summed in a fixed order.
-    const Eigen::Index n = b.obs.cols();
-    float part_loss[2] = {0.f, 0.f};
-    by_halves(twin, n, [&](int p, Eigen::Index begin, Eigen::Index cols) {
+    // 3. Critic step on MSE(Q1, y) + MSE(Q2, y): each critic's term and Adam step on its own
+    //    thread (the terms are independent), joint gradient-norm clipping in between if set.
+    //    Every policy_delay iterations the critics' soft updates (step 4's in TD3.py) follow
+    //    their Adam steps on the same thread: the actor step does not change the critics.
+    pair.sides(
+        [&] { loss1 = critic_term_backward(q1_, b.obs, b.act, y_, work_.q1, work_.dq1, &mean_q); },
+        [&] {
+          loss2 = critic_term_backward(q2_, b.obs, b.act, y2_, work_.q2, work_.dq2,
+                                       static_cast<float*>(nullptr));
+        });
+    clock.lap(pair, &prof.critic);
+    if (clip) {
+      pair.wait();
+      if (pair.first()) nn::clip_grad_norm(q1_.grads(), q2_.grads(), config_.max_grad_norm);
+      pair.wait();
+    }
+    pair.sides(
+        [&] {
+          q1_opt_.step(q1_.params(), q1_.grads());
+          if (delayed) soft_update(q1_, q1_target_);
+        },
+        [&] {
+          q2_opt_.step(q2_.params(), q2_.grads());
+          if (delayed) soft_update(q2_, q2_target_);
+        });
+    clock.lap(pair, &prof.critic_adam);
+    if (!delayed) return;
+
+    // 4. Every policy_delay iterations: actor step on -mean Q1(s, actor(s)), then the actor's
+    //    soft update. The batch's two halves contribute their parts of the loss and gradient,
+    //    summed in a fixed order; Adam's step and the soft update run on the parameters' halves.
+    pair.wait();  // the actor's passes read Q1's new weights
+    pair.halves(n, [&](int p, Eigen::Index begin, Eigen::Index cols) {
       part_[p].grads.setZero(actor_.params().size());
       if (cols == 0) return;
       part_[p].obs = b.obs.middleCols(begin, cols);
       part_loss[p] =
           actor_term_backward<float>(actor_, q1_, part_[p].obs, n, part_[p].work, &part_[p].grads);
     });
-    clock.lap(&prof.actor);
-    stats.actor_loss = double(part_loss[0]) + double(part_loss[1]);
-    //    The gradient's parts summed, Adam's step and the soft update, on the parameters' two
-    //    halves side by side (cut where each half's elementwise loops give the whole's bits);
-    //    clipping needs the whole gradient's norm first.
-    const bool clip = config_.max_grad_norm > 0;
+    pair.wait();
+    clock.lap(pair, &prof.actor);
     if (clip) {
-      actor_.grads() = part_[0].grads + part_[1].grads;
-      nn::clip_grad_norm(actor_.grads(), no_grads_, config_.max_grad_norm);
+      if (pair.first()) {
+        actor_.grads() = part_[0].grads + part_[1].grads;
+        nn::clip_grad_norm(actor_.grads(), no_grads_, config_.max_grad_norm);
+      }
+      pair.wait();
     }
-    actor_opt_.begin_step();
-    by_aligned_halves(twin, actor_.params().size(), [&](Eigen::Index begin, Eigen::Index count) {
+    pair.aligned_halves(actor_.params().size(), [&](Eigen::Index begin, Eigen::Index count) {
       if (!clip)
         actor_.grads().segment(begin, count) =
             part_[0].grads.segment(begin, count) + part_[1].grads.segment(begin, count);
       actor_opt_.step_range(actor_.params(), actor_.grads(), begin, count);
       soft_update(actor_, actor_target_, begin, count);
     });
+  });
+  if (delayed) {
     clock.lap(&prof.actor_adam);
     ++prof.actor_updates;
+    stats.actor_loss = double(part_loss[0]) + double(part_loss[1]);
     stats.actor_updated = true;
   }
+  stats.critic_loss = double(loss1) + double(loss2);
+  stats.mean_q = mean_q;
   ++prof.updates;
   Eigen::setNbThreads(eigen_threads);
   return stats;

@@ -41,8 +41,7 @@ void Trainer::run_updates(int64_t count, Accum& acc) {
   if (count <= 0 || buffer_.size() < std::max<int64_t>(config_.warmup, batch)) return;
   const auto t0 = std::chrono::steady_clock::now();
   for (int64_t u = 0; u < count; ++u) {
-    buffer_.sample(batch, batch_, std::min(threads_, 2));
-    const UpdateStats s = td3_.update(batch_);
+    const UpdateStats s = td3_.update(buffer_);  // a batch of `batch` sampled
     acc.critic += s.critic_loss;
     acc.q += s.mean_q;
     ++acc.n;

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 #include "alloc_counter.hpp"
 
@@ -275,6 +276,55 @@ TEST(Td3, IterationMacsCountsEveryProduct) {
   const int64_t critic_part = a + 4 * q + 2 * (2 * q - 25 * 800);
   const int64_t actor_part = a + q + (2 * 600 + 600 * 600 + 600) + (2 * a - 25 * 800);
   EXPECT_EQ(Td3::iteration_macs(paper, 2, 256), 256 * (2 * critic_part + actor_part) / 2);
+}
+
+TEST(Td3, UpdatingFromTheBufferIsSamplingThenUpdating) {
+  // update(buffer) copies the sampled columns on the threads that read them first: the same
+  // batches, so the same weights (every network and target, both products) as
+  // ReplayBuffer::sample then update(batch), on one thread and on two; an odd batch makes the
+  // halves uneven, and the actor's 77 parameters are stepped in halves cut at 32.
+  auto run = [](int threads, bool from_buffer, cdds::nn::Products products) {
+    Eigen::setNbThreads(threads);
+    Td3Config cfg;
+    cfg.batch_size = 33;
+    NetworksConfig nets = tiny_nets(4, 2, 1);
+    nets.actor.products = nets.critic.products = products;
+    Td3 td3(cfg, nets, 4, 2, 17);
+    ReplayBuffer buf(4, 2, 500, 9);
+    Rng rng(3);
+    for (int i = 0; i < 200; ++i) {
+      const Eigen::VectorXf s = random_matrix(rng, 4, 1).cast<float>();
+      const Eigen::VectorXf a = random_matrix(rng, 2, 1).cast<float>();
+      const Eigen::VectorXf s2 = random_matrix(rng, 4, 1).cast<float>();
+      buf.add(s, a, static_cast<float>(rng.uniform()), s2, i % 17 == 0, false);
+    }
+    Batch b;
+    for (int u = 0; u < 7; ++u) {
+      if (from_buffer) {
+        td3.update(buf);
+      } else {
+        buf.sample(cfg.batch_size, b, threads);
+        td3.update(b);
+      }
+    }
+    std::vector<float> all;
+    for (const cdds::nn::Mlp* net : {&td3.actor(), &td3.critic1(), &td3.critic2(),
+                                     &td3.actor_target(), &td3.critic1_target(),
+                                     &td3.critic2_target()})
+      all.insert(all.end(), net->params().data(), net->params().data() + net->params().size());
+    return all;
+  };
+  for (const auto products : {cdds::nn::Products::kEigen, cdds::nn::Products::kOrdered}) {
+    const std::vector<float> reference = run(1, false, products);
+    for (const int threads : {1, 2})
+      for (const bool from_buffer : {false, true}) {
+        const std::vector<float> got = run(threads, from_buffer, products);
+        ASSERT_EQ(got.size(), reference.size());
+        EXPECT_EQ(0, std::memcmp(got.data(), reference.data(), sizeof(float) * got.size()))
+            << threads << " threads, from the buffer " << from_buffer;
+      }
+  }
+  Eigen::setNbThreads(1);
 }
 
 TEST(Td3, TwoThreadsGiveTheSameWeightsAsOne) {

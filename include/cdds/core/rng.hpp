@@ -31,6 +31,9 @@ class Rng {
   uint64_t below(uint64_t n);
   // Standard normal by the Box-Muller transform; uses two uniforms and keeps no cached value.
   double normal();
+  // normal() in two steps, for drawing in order and transforming elsewhere (other threads):
+  // normal() is box_muller(1 - uniform(), uniform()), the two uniforms drawn in that order.
+  static double box_muller(double u1, double u2);
   double normal(double mean, double sigma) { return mean + sigma * normal(); }
 
   const State& state() const { return s_; }

@@ -43,6 +43,11 @@ class ReplayBuffer {
   // The indices are drawn in order; the copies are shared among `threads` threads (the same
   // batch for any number).
   void sample(int batch_size, Batch& out, int threads = 1);
+  // sample() in two steps, for a caller that copies from its own threads: draw() sizes `out` and
+  // draws the indices, gather() copies columns [begin, end) of them (disjoint ranges may be
+  // gathered side by side; together they give sample()'s batch).
+  void draw(int batch_size, Batch& out);
+  void gather(Batch& out, int begin, int end) const;
 
   int64_t size() const { return size_; }
   int64_t capacity() const { return capacity_; }

@@ -3,11 +3,13 @@
 // call, so later updates with the same batch size allocate nothing (beyond what Eigen's GEMM
 // allocates itself for packing blocks larger than its 128 kB stack limit).
 //
-// Threads: with Eigen::nbThreads() >= 2, the twin critics (target forward passes, loss terms,
-// Adam steps) run side by side on two threads, the actor's passes on the batch's two halves and
-// its step beside the critics' soft updates; every product inside update() is single-threaded
-// (update() sets Eigen to one thread and restores the setting on return), because Eigen's GEMM
-// threading synchronises by busy-waiting, which collapses when the cores are shared.
+// Threads: with Eigen::nbThreads() >= 2, update() runs on two threads in one OpenMP region: the
+// twin critics (target forward passes, loss terms, Adam steps and soft updates) side by side,
+// the actor's passes on the batch's two halves and its step on the parameters' two halves, with
+// a wait only where one side reads what the other wrote. Every product inside update() is
+// single-threaded (update() sets Eigen to one thread and restores the setting on return),
+// because Eigen's GEMM threading synchronises by busy-waiting, which collapses when the cores
+// are shared.
 // One thread and two give the same bits (tested).
 #pragma once
 
@@ -38,6 +40,7 @@ struct UpdateStats {
 // (Td3::set_profile; cdds bench td3 --profile). With two threads each phase's time includes
 // the wait for the slower of its two sides.
 struct Td3Profile {
+  double sampling = 0;     // update(ReplayBuffer&): copying the sampled columns
   double target = 0;       // steps 1-2: target action and clipped double-Q target
   double critic = 0;       // step 3: both critics' forward and backward passes
   double critic_adam = 0;  // step 3: gradient clipping and both critics' Adam steps
@@ -60,6 +63,9 @@ class Td3 {
 
   // One TD3 iteration on a sampled batch.
   UpdateStats update(const Batch& batch);
+  // The same on a batch of config().batch_size sampled from `buffer` (ReplayBuffer::sample's
+  // batch), its columns copied on the threads that first read them.
+  UpdateStats update(ReplayBuffer& buffer);
   // Steps 1-2 of update(): the smoothed target action (kept, see last_target_action()) and the
   // clipped double-Q target y (1 x batch). Draws the smoothing noise; public for tests.
   void compute_target(const Batch& batch, Eigen::Matrix<float, 1, Eigen::Dynamic>& y);
@@ -90,7 +96,14 @@ class Td3 {
   // The same over the parameters [begin, begin + count) only.
   void soft_update(const nn::Mlp& net, nn::Mlp& target, Eigen::Index begin,
                    Eigen::Index count) const;
-  void compute_target(const Batch& batch, Eigen::Matrix<float, 1, Eigen::Dynamic>& y, bool twin);
+  UpdateStats update(const Batch& batch, const ReplayBuffer* from);
+  // update()'s pieces: the target policy noise for n columns (in column order); the target
+  // action of the columns [begin, begin + cols) as column block p; the target critic of `side`
+  // (0: Q1', 1: Q2'); y from both.
+  void draw_target_noise(Eigen::Index n);
+  void target_action(const Batch& b, int p, Eigen::Index begin, Eigen::Index cols);
+  void target_q(int side, const Batch& b);
+  void target_y(const Batch& b, Eigen::Matrix<float, 1, Eigen::Dynamic>& y) const;
 
   Td3Config config_;
   NetworksConfig nets_;
@@ -104,7 +117,9 @@ class Td3 {
   // Workspaces of update().
   nn::MlpCache target_actor_cache_, target_q1_cache_, target_q2_cache_;
   Eigen::MatrixXf next_act_, target_noise_;
-  Eigen::Matrix<float, 1, Eigen::Dynamic> y_;
+  Eigen::VectorXd target_uniforms_;  // target_noise_'s draws (draw_target_noise)
+  Eigen::Matrix<float, 1, Eigen::Dynamic> y_, y2_;  // y2_: thread 1's copy
+  Batch batch_;  // update(ReplayBuffer&)'s batch
   LossWork<float> work_;
   struct Part {  // one column block of the batch in the actor passes
     Eigen::MatrixXf obs;

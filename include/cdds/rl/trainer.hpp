@@ -85,7 +85,6 @@ class Trainer {
   Rng noise_rng_;
   int64_t episodes_ = 0, env_steps_ = 0, updates_ = 0;
   // Per-round workspaces.
-  Batch batch_;
   Eigen::MatrixXf obs_, act_;
   std::vector<env::StepResult> results_;
   std::vector<std::vector<int64_t>> recent_;  // per env: buffer indices of its last n transitions
