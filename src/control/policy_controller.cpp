@@ -43,6 +43,18 @@ ControlOutput PolicyController::act(const ControlInput& in) {
       << m.lidar_fov << " rad, the scan has " << n << " beams over " << in.lidar.fov << " rad";
     throw InputError(s.str());
   }
+  // The age the guard assumes now: the last one given, else the file's scan latency.
+  const double assumed = scan_age_ >= 0 ? scan_age_ : m.guard.scan_latency * m.control_period;
+  if (in.scan_age >= 0 && in.scan_age != assumed) {
+    scan_age_ = in.scan_age;
+    policy_.set_scan_age(scan_age_);
+    if (recorder_) {
+      deploy::RecordedCall call;
+      call.kind = deploy::RecordKind::kScanAge;
+      call.scan_age = scan_age_;
+      recorder_->write(call);
+    }
+  }
   deploy::Command c;
   if (recorder_) {
     const deploy::RecordedCall call = deploy::record_step(policy_, in.scan->data(), n, in.v_user,

@@ -37,6 +37,7 @@ std::string describe_faults(const EvalFaults& f) {
   add("lidar.spurious", l.spurious, 0);
   add("lidar.latency", l.latency, 0);
   add("lidar.scan_drop", l.scan_drop, 0);
+  if (l.stamp_on_arrival) s << (s.tellp() > 0 ? " " : "") << "lidar.stamp=arrival";
   const sim::OdometryFaults& o = f.sensors.odometry;
   add("odometry.scale_v", o.scale_v, 0);
   add("odometry.scale_omega", o.scale_omega, 0);

@@ -77,6 +77,7 @@ RunRecord run_episode(sim::Simulation& sim, control::Controller& controller, Dri
     in.v_chair = sim.measured_v();
     in.omega_chair = sim.measured_omega();
     in.dt = rec.dt;
+    in.scan_age = sim.measured_scan_stamp_age();
     const control::ControlOutput out = controller.act(in);
     s.v_ref = out.v_ref;
     s.omega_ref = out.omega_ref;

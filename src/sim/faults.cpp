@@ -17,6 +17,7 @@ FaultSpec parse_faults(io::MapReader& r) {
     x.spurious = l.get_in<double>("spurious", x.spurious, 0.0, 1.0);
     x.latency = l.get_in<int>("latency", x.latency, 0, 100);
     x.scan_drop = l.get_in<double>("scan_drop", x.scan_drop, 0.0, 1.0);
+    x.stamp_on_arrival = l.get_choice("stamp", "capture", {"capture", "arrival"}) == "arrival";
     l.finish();
   }
   {

@@ -264,6 +264,7 @@ void Simulation::do_reset(uint64_t seed, const Pose* given) {
   time_ = 0;
   collided_ = footprint_clearance(start) <= 0;
   history_count_ = 0;
+  measured_age_ = 0;
   take_scan();
   measure();
 }
@@ -328,9 +329,13 @@ void Simulation::measure() {
   scanner_->add_faults(fault_rng_, slot.data());
   history_count_ = std::min(history_count_ + 1, depth);
   const bool lost = l.scan_drop > 0 && fault_rng_.uniform() < l.scan_drop;
-  if (lost && !first) return;  // the previous measured scan stands
+  if (lost && !first) {  // the previous measured scan stands, a period older
+    ++measured_age_;
+    return;
+  }
   const int age = std::min(l.latency, history_count_ - 1);
   measured_scan_ = history_[static_cast<size_t>((history_head_ - age + depth) % depth)];
+  measured_age_ = age;
 }
 
 std::vector<std::vector<std::array<double, 2>>> Simulation::obstacle_polygons() const {

@@ -85,6 +85,37 @@ TEST(PolicyController, LetsItsGuardsBackUpThroughTheSpeedLimits) {
   }
 }
 
+TEST(PolicyController, GivesAKnownScanAgeToItsGuard) {
+  // A wall coming nearer at 0.5 m/s while the chair turns, the user pushing on. A scan one
+  // period old by its stamp (in.scan_age, as cdds eval gives it under lidar.latency and
+  // cdds_assist_node from the header) makes the guard place it as a file with
+  // guard.scan_latency 1 does; an age of 0 as a file with latency 0 does; the two differ.
+  const LidarGeometry lidar;
+  auto drive = [&](int file_latency, double scan_age) {
+    deploy::ActorModel m = hand_made_actor();
+    m.meta.guard = {0.1, 0.03, 2.0, 0.3, 0.3, 0.25};
+    m.meta.guard.scan_latency = file_latency;
+    PolicyController c(deploy::Policy(m), "guarded");
+    std::vector<double> out;
+    for (int k = 0; k < 30; ++k) {
+      std::vector<float> scan = testing::free_scan(lidar);
+      const double d = 1.2 - 0.05 * k;
+      testing::add_segment(scan, lidar, d, -3.0, d + 0.3, 3.0);
+      ControlInput in = input(scan, 0.5, 0.2);
+      in.v_chair = 0.5;
+      in.omega_chair = 0.2;
+      in.scan_age = scan_age;
+      const ControlOutput o = c.act(in);
+      out.push_back(o.v_ref);
+      out.push_back(o.omega_ref);
+    }
+    return out;
+  };
+  EXPECT_EQ(drive(0, 0.1), drive(1, -1));
+  EXPECT_EQ(drive(1, 0.0), drive(0, -1));
+  EXPECT_NE(drive(0, 0.1), drive(0, 0.0));
+}
+
 TEST(PolicyController, AScanFromAnotherLidarIsAnInputError) {
   PolicyController c(deploy::Policy(hand_made_actor()), "actor.h5");
   LidarGeometry other;

@@ -60,6 +60,9 @@ TEST(FaultFile, ReadsEverySectionAndOverrides) {
   EXPECT_FALSE(none.any());
   EXPECT_EQ(describe_faults(none), "none");
   EXPECT_TRUE(none.yaml.empty());
+  const EvalFaults late = load_faults("", {"faults.lidar.latency=1", "faults.lidar.stamp=arrival"});
+  EXPECT_TRUE(late.sensors.lidar.stamp_on_arrival);
+  EXPECT_EQ(describe_faults(late), "lidar.latency=1 lidar.stamp=arrival");
 }
 
 TEST(FaultFile, BadKeysNameFileLineAndKey) {

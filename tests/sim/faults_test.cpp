@@ -204,8 +204,18 @@ TEST(Faults, LatencyGivesTheScanOfPeriodsBefore) {
     sim.step(0.5, 0.3);
     truth.push_back(sim.scan());
     EXPECT_EQ(sim.measured_scan(), truth[static_cast<size_t>(std::max(0, k - 2))]) << k;
+    // Its stamp says how old it is (the run's first scan until there is an older one).
+    EXPECT_DOUBLE_EQ(sim.measured_scan_stamp_age(), std::min(k, 2) * sim.chair().control_period);
   }
   EXPECT_NE(truth[19], truth[17]);  // the chair moved: the test could fail
+  sim.reset(6);
+  EXPECT_EQ(sim.measured_scan_stamp_age(), 0.0);
+
+  l.stamp_on_arrival = true;  // a driver that stamps on receipt: every scan looks new
+  Simulation late(world(kRoom), std::make_shared<const ChairSpec>(), lidar(), faults(l));
+  late.reset(6);
+  for (int k = 1; k < 5; ++k) late.step(0.5, 0.3);
+  EXPECT_EQ(late.measured_scan_stamp_age(), 0.0);
 }
 
 TEST(Faults, ALostScanRepeatsThePreviousOne) {
@@ -217,6 +227,7 @@ TEST(Faults, ALostScanRepeatsThePreviousOne) {
   for (int k = 0; k < 10; ++k) sim.step(0.5, 0.3);
   EXPECT_NE(sim.scan(), first);
   EXPECT_EQ(sim.measured_scan(), first);
+  EXPECT_DOUBLE_EQ(sim.measured_scan_stamp_age(), 10 * sim.chair().control_period);  // its stamp
 
   l.scan_drop = 0.5;
   Simulation half(world(kRoom), std::make_shared<const ChairSpec>(), lidar(), faults(l));
@@ -281,4 +292,8 @@ TEST(Faults, ParsedStrictlyWithFileLineAndKey) {
   EXPECT_NE(message("lidar: {dropout: 1.5}\n").find("lidar.dropout"), std::string::npos);
   EXPECT_NE(message("odometry: {scale: 0.05}\n").find("odometry.scale"), std::string::npos);
   EXPECT_NE(message("lidar: {latency: fast}\n").find("lidar.latency"), std::string::npos);
+  EXPECT_TRUE(parse("lidar: {stamp: arrival}\n").lidar.stamp_on_arrival);
+  EXPECT_FALSE(parse("lidar: {stamp: capture}\n").lidar.stamp_on_arrival);
+  EXPECT_NE(message("lidar: {stamp: late}\n").find("f.yaml:1: lidar.stamp"), std::string::npos)
+      << message("lidar: {stamp: late}\n");
 }

@@ -27,6 +27,9 @@ struct ControlInput {
   double v_chair = 0;      // measured forward speed (m/s)
   double omega_chair = 0;  // measured rotational speed (rad/s)
   double dt = 0.1;         // control period (s)
+  // How old the scan is by its stamp (s), as a ROS node reads it off the scan's header; < 0
+  // unknown (the policy then assumes its deploy.guard.scan_latency). Default -1
+  double scan_age = -1;
 };
 
 struct ControlOutput {

@@ -26,7 +26,9 @@ class PolicyController : public Controller {
   // Forgets the policy's output-filter state.
   void reset() override;
   // InputError if the scan does not match the LiDAR the policy was trained with (beam count or
-  // field of view), since its bins would then mean other directions.
+  // field of view), since its bins would then mean other directions. A known scan age
+  // (in.scan_age >= 0) goes to the guard first, as cdds_assist_node gives it the stamp's
+  // (compensate_scan_age).
   ControlOutput act(const ControlInput& in) override;
 
   const deploy::Policy& policy() const { return policy_; }
@@ -41,6 +43,7 @@ class PolicyController : public Controller {
   std::string source_;
   SpeedLimits limits_;
   std::shared_ptr<deploy::RecordingWriter> recorder_;  // null: no recording
+  double scan_age_ = -1;  // s, the age last given to the policy; -1: none yet
 };
 
 }  // namespace cdds::control

@@ -32,6 +32,11 @@ struct LidarFaults {
   int latency = 0;
   // Probability, [0, 1], that a scan is lost: the controller gets the previous one again; 0
   double scan_drop = 0;
+  // What the scan's stamp says (Simulation::measured_scan_stamp_age): false, the time the LiDAR
+  // took it (a ROS driver's header.stamp; default), so that a controller that reads stamps knows
+  // a late or repeated scan's age; true, the time it arrived, as a driver that stamps on receipt
+  // does: every scan then looks new.
+  bool stamp_on_arrival = false;
 
   // Whether anything above changes the scan.
   bool any() const {

@@ -68,6 +68,11 @@ class Simulation {
   const std::vector<float>& measured_scan() const {
     return lidar_faults_ ? measured_scan_ : scan_;
   }
+  // How old measured_scan() is by its stamp (s): `latency` periods, one more for every lost
+  // scan since, 0 without LidarFaults; 0 with lidar.stamp: arrival (every scan looks new).
+  double measured_scan_stamp_age() const {
+    return faults_->lidar.stamp_on_arrival ? 0.0 : measured_age_ * chair_spec_->control_period;
+  }
   // The speeds odometry reports (OdometryFaults); v() and omega() without odometry faults.
   double measured_v() const { return measured_v_; }          // m/s
   double measured_omega() const { return measured_omega_; }  // rad/s
@@ -143,6 +148,7 @@ class Simulation {
   std::vector<std::vector<float>> history_;  // the last latency + 1 faulted scans (a ring)
   int history_head_ = 0, history_count_ = 0;
   std::vector<float> measured_scan_;
+  int measured_age_ = 0;  // control periods: how old measured_scan_ is
   double measured_v_ = 0, measured_omega_ = 0;
   double w_left_ = 0, w_right_ = 0;  // rad/s, wheel speeds
   WheelCommands commands_;
