@@ -53,6 +53,7 @@ all_levels=(
   "latency1|faults.lidar.latency=1"
   "latency2|faults.lidar.latency=2"
   "latency3|faults.lidar.latency=3"
+  "latency1arrival|faults.lidar.latency=1 faults.lidar.stamp=arrival"
   "scandrop10|faults.lidar.scan_drop=0.1"
   "scandrop30|faults.lidar.scan_drop=0.3"
   "scandrop50|faults.lidar.scan_drop=0.5"
@@ -70,7 +71,7 @@ all_levels=(
   "letgo50|faults.user.let_go_rate=0.5"
   "mix|faults.lidar.dropout=0.1 faults.lidar.burst_share=0.05 faults.lidar.incidence_max=1.2217 faults.lidar.spurious=0.001 faults.lidar.latency=1 faults.lidar.scan_drop=0.1 faults.odometry.scale_v=-0.03 faults.odometry.scale_omega=-0.03 faults.odometry.slip=0.02 faults.user.tremor_hz=4 faults.user.tremor_amplitude_v=0.05 faults.user.tremor_amplitude_omega=0.2 faults.user.let_go_rate=0.05"
 )
-target_names="none,dropout30,burst10,incidence70,glass100,latency1,odom-5,odom+5,tremor2,mix"
+target_names="none,dropout30,burst10,incidence70,glass100,latency1,latency1arrival,odom-5,odom+5,tremor2,mix"
 
 repo=$(cd "$(dirname "$0")/.." && pwd)
 out="" policy=$repo/policies/cdds_default.h5 levels=all runs=50 stress_runs=50 seed=11

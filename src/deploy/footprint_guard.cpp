@@ -296,6 +296,7 @@ void FootprintGuard::observe(const float* ranges, double v_chair, double omega_c
     sth += w * (hist_theta_[before] - sth);  // headings accumulate: no wrap between them
   }
   const double sc = std::cos(sth), ss = std::sin(sth);
+  const bool moved = sx != x_ || sy != y_ || sth != theta_;  // the scan is from another pose
   ++stamp_;
   next_x_.clear();
   next_y_.clear();
@@ -330,12 +331,21 @@ void FootprintGuard::observe(const float* ranges, double v_chair, double omega_c
     if (best < 0) continue;
     const double a = -ctx_.fov / 2 + (best + 0.5) * ctx_.fov / ctx_.beams;
     // (The scan is float: its clipped ranges may sit a rounding above the double range_min.)
-    const double range = ranges[best] > ctx_.range_min + 1e-6 ? ranges[best] : too_close(a);
+    const bool near = !(ranges[best] > ctx_.range_min + 1e-6);
+    const double range = near ? too_close(a) : ranges[best];
     const double ca = beam_c_[static_cast<size_t>(best)], sa = beam_s_[static_cast<size_t>(best)];
     if (spec_.seen_only) mark_ray(sx, sy, sc, ss, ca, sa, range);
     group_ok_[static_cast<size_t>(groups)] = 1;
-    group_x_[static_cast<size_t>(groups)] = chair_.lidar_x + range * ca;
-    group_y_[static_cast<size_t>(groups)] = chair_.lidar_y + range * sa;
+    double gx = chair_.lidar_x + range * ca, gy = chair_.lidar_y + range * sa;
+    if (near && moved) {
+      // Too close to tell where: something at the LiDAR's window, taken as touching the
+      // footprint now (placed where the chair was, it could lie inside the footprint now).
+      const double wx = x_ + c * gx - s * gy - sx, wy = y_ + s * gx + c * gy - sy;
+      gx = sc * wx + ss * wy;
+      gy = -ss * wx + sc * wy;
+    }
+    group_x_[static_cast<size_t>(groups)] = gx;
+    group_y_[static_cast<size_t>(groups)] = gy;
   }
   // Two neighbouring returns closer than kJoin are taken as one surface, filled in every kCell:
   // a wall seen at a glancing angle has its returns centimetres apart, and a footprint corner
@@ -413,6 +423,9 @@ void FootprintGuard::observe(const float* ranges, double v_chair, double omega_c
     const double dx = map_x_[i] - x_, dy = map_y_[i] - y_;
     const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
     if (lx * lx + ly * ly > reach2) continue;
+    // Inside the footprint, as a return placed where the chair was at an old scan can be: not
+    // an obstacle (the chair would be on it), and its clearance of 0 would let anything pass.
+    if (std::abs(lx) < chair_.length / 2 && std::abs(ly) < chair_.width / 2) continue;
     work_x_.push_back(static_cast<float>(lx));
     work_y_.push_back(static_cast<float>(ly));
     if (!tol) continue;

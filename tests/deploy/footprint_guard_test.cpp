@@ -661,6 +661,28 @@ TEST(FootprintGuard, PlacesAScanOfAKnownAgeBetweenTwoPoses) {
   EXPECT_NEAR(reverted.clearance_now(), 0.60, 2e-3);  // placed at the current pose
 }
 
+TEST(FootprintGuard, TakesAReturnClippedToTheMinimumRangeInALateScanAsTouchingNow) {
+  // A scan a period old with one beam at range_min (dust on the window, or something touching
+  // it), the chair driving at 0.5 m/s through open space. Placed where the chair was, the
+  // return would lie inside the footprint now, and its clearance of 0 would let any command
+  // pass; it is held 1 mm off the footprint as it stands, and the guard stops the chair.
+  GuardSpec spec;
+  spec.horizon = 0.1;
+  spec.margin = 0.03;
+  spec.scan_latency = 1;
+  FootprintGuard g(spec, ChairModel{}, GuardContext{});
+  const std::vector<float> open = scan_of({}, 0, 0, 0);
+  for (int k = 0; k < 5; ++k) g.observe(open.data(), 0.5, 0);
+  std::vector<float> dust = open;
+  dust[dust.size() / 2] = static_cast<float>(GuardContext{}.range_min);
+  g.observe(dust.data(), 0.5, 0);
+  EXPECT_GT(g.clearance_now(), 0.0);
+  EXPECT_LT(g.clearance_now(), 0.002);
+  double v = 0.5, w = 0;
+  EXPECT_TRUE(g.apply(&v, &w));
+  EXPECT_EQ(v, 0.0);
+}
+
 namespace {
 
 // The true clearance (m) of the default footprint at (x, y, theta) from a segment: the least
