@@ -143,6 +143,11 @@ WheelchairEnvConfig parse_wheelchair_env(io::MapReader& env, const std::string& 
     io::MapReader r = env.map("user");
     c.user = parse_user(r);
   }
+  if (env.has("faults")) {
+    io::MapReader r = env.map("faults");
+    c.faults = std::make_shared<const sim::FaultSpec>(sim::parse_faults(r));
+    r.finish();
+  }
   env.finish();
   for (WorldChoice& w : c.worlds) {
     w.spec = std::make_shared<const sim::WorldSpec>(sim::load_world(w.path, w.overrides));
@@ -174,7 +179,8 @@ WheelchairEnv::WheelchairEnv(std::shared_ptr<const WheelchairEnvConfig> config)
     : config_(std::move(config)) {
   if (config_->worlds.empty()) throw InputError("WheelchairEnv: the config lists no world");
   for (const WorldChoice& w : config_->worlds) {
-    sims_.push_back(std::make_unique<sim::Simulation>(w.spec, config_->chair, config_->lidar));
+    sims_.push_back(std::make_unique<sim::Simulation>(w.spec, config_->chair, config_->lidar,
+                                                      config_->faults));
   }
   sim_ = sims_[0].get();
   history_ = deploy::BinHistory(config_->bins, config_->history);
@@ -190,16 +196,22 @@ WheelchairEnv::WheelchairEnv(std::shared_ptr<const WheelchairEnvConfig> config)
 void WheelchairEnv::observation(float* out) const {
   const auto& c = *config_->chair;
   std::copy(bins_.begin(), bins_.end(), out);
-  speed_features(v_user_, omega_user_, sim_->v(), sim_->omega(), c.v_max, c.omega_max,
-                 out + config_->bins);
+  speed_features(v_user_, omega_user_, sim_->measured_v(), sim_->measured_omega(), c.v_max,
+                 c.omega_max, out + config_->bins);
   history_.write(out + config_->bins + kObsExtras);
 }
 
 void WheelchairEnv::record_bins() {
   const auto& l = *config_->lidar;
-  lidar_bins(sim_->scan().data(), l.beams, config_->bins, static_cast<float>(l.range_min),
+  lidar_bins(sim_->measured_scan().data(), l.beams, config_->bins, static_cast<float>(l.range_min),
              static_cast<float>(l.range_max), bins_.data());
   history_.push(bins_.data());
+}
+
+void WheelchairEnv::observe_guard() {
+  // What the deployed guard gets: the measured scan, with its age by its stamp, and speeds.
+  if (config_->faults) guard_.set_scan_age(sim_->measured_scan_stamp_age());
+  guard_.observe(sim_->measured_scan().data(), sim_->measured_v(), sim_->measured_omega());
 }
 
 Vec WheelchairEnv::observation() const {
@@ -210,7 +222,7 @@ Vec WheelchairEnv::observation() const {
 
 double WheelchairEnv::nearest_range() const {
   const sim::LidarSpec& l = *config_->lidar;
-  const std::vector<float>& scan = sim_->scan();
+  const std::vector<float>& scan = sim_->measured_scan();
   return deploy::nearest_range(scan.data(), static_cast<int>(scan.size()),
                                static_cast<float>(l.range_min), static_cast<float>(l.range_max));
 }
@@ -237,7 +249,7 @@ Vec WheelchairEnv::reset(uint64_t seed) {
   history_.clear();
   record_bins();
   guard_.clear();
-  guard_.observe(sim_->scan().data(), sim_->v(), sim_->omega());
+  observe_guard();
   user_.command(sim_->pose(), &v_user_, &omega_user_);
   info_ = StepInfo{};
   info_.collision = sim_->collided();
@@ -280,7 +292,7 @@ StepResult WheelchairEnv::step(const Vec& action) {
   sim_->step(v_cmd, omega_cmd);
   ++steps_;
   record_bins();
-  guard_.observe(sim_->scan().data(), sim_->v(), sim_->omega());
+  observe_guard();
   StepInfo& in = info_;
   in.collision = sim_->collided();
   in.nearest_distance = sim_->nearest_obstacle_distance();

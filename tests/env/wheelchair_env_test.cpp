@@ -343,6 +343,50 @@ TEST(WheelchairEnv, PilotFollowsTheRouteAndWandererHolds) {
   }
 }
 
+TEST(WheelchairEnv, FaultsInTrainingReachTheObservationButNotTheReward) {
+  // env.faults: every beam dropped (the bins read range_max, 1, though the maze has walls in
+  // view) and odometry 10 % high (the speed features); the reward's clearance stays the true
+  // one, and without the section the observation is the true scan's.
+  const std::string base = "env:\n  world: " + maze() + "\n  lidar: {noise_sigma: 0}\n";
+  WheelchairEnv clean(config_from(base));
+  WheelchairEnv faulty(config_from(
+      base + "  faults: {lidar: {dropout: 1}, odometry: {scale_v: 0.1, scale_omega: 0.1}}\n"));
+  Vec a(2);
+  a << 0.2f, 0.3f;
+  Vec oc = clean.reset(3), of = faulty.reset(3);
+  for (int k = 0; k < 8; ++k) {
+    const StepResult rc = clean.step(a), rf = faulty.step(a);
+    oc = rc.obs;
+    of = rf.obs;
+    EXPECT_EQ(rc.reward, rf.reward) << k;  // the same true motion and clearance
+  }
+  float nearest = 1;
+  for (int g = 0; g < 21; ++g) {
+    EXPECT_EQ(of[g], 1.0f) << g;
+    nearest = std::min(nearest, oc[g]);
+  }
+  EXPECT_LT(nearest, 0.9f);  // the true scan sees a wall: the test could fail
+  ASSERT_GT(faulty.simulation().v(), 0.1);
+  EXPECT_NEAR(of[23], 1.1f * static_cast<float>(faulty.simulation().v()), 1e-5);
+  EXPECT_NEAR(oc[23], static_cast<float>(clean.simulation().v()), 1e-6);
+  EXPECT_EQ(clean.simulation().v(), faulty.simulation().v());
+  try {
+    config_from(base + "  faults: {lidar: {dropuot: 0.3}}\n");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cfg.yaml:4: env.faults.lidar.dropuot: unknown key"),
+              std::string::npos)
+        << e.what();
+  }
+  try {
+    config_from(base + "  faults: {user: {tremor_hz: 4}}\n");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("env.faults.user: unknown key"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(WheelchairEnv, ConfigErrorsNameTheKey) {
   try {
     config_from("env:\n  world: " + maze() + "\n  chair: {wheel_radius: -1}\n");

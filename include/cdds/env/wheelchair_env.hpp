@@ -13,6 +13,7 @@
 #include "cdds/env/observation.hpp"
 #include "cdds/env/reward.hpp"
 #include "cdds/env/simulated_user.hpp"
+#include "cdds/sim/faults.hpp"
 #include "cdds/sim/simulation.hpp"
 
 namespace cdds::env {
@@ -62,6 +63,13 @@ struct WheelchairEnvConfig {
   // records it as meta/guard_*. Without the section it is off; with it, horizon defaults to
   // 0.1 s, margin to 0.03 m and memory to 2 m.
   deploy::GuardSpec guard;
+  // `faults: {lidar, odometry}`: the simulator's sensor faults (sim/faults.hpp; the keys of a
+  // fault file's faults.lidar and faults.odometry, docs/formats.md) in training, as domain
+  // randomisation: the observation, the output filter, the arbitration and the guard get the
+  // measured scan and speeds (the guard each scan's age by its stamp, as cdds eval and the ROS
+  // node give it), the reward the true ones. Without the section: none (null), every run as
+  // before.
+  std::shared_ptr<const sim::FaultSpec> faults;
 };
 
 // The chair as the footprint guard models it (footprint, LiDAR mount, motor model).
@@ -74,7 +82,7 @@ deploy::GuardSpec parse_guard(io::MapReader& r, const sim::ChairSpec& chair);
 // Reads the `env:` section of a training config:
 //   {world, world_overrides | worlds, max_steps, output_filter, output_filter_fade_range,
 //    action_mode, arbitration, guard, chair, lidar,
-//    observation: {bins, history}, reward, user}
+//    observation: {bins, history}, reward, user, faults}
 // with `worlds` a list of {file, weight, overrides}: each episode draws one world with
 // probability weight / sum of weights (from the reset seed, so runs stay reproducible).
 // and calls env.finish(). A relative world path is resolved against the current directory, then
@@ -146,6 +154,7 @@ class WheelchairEnv : public Env {
   std::vector<float> bins_;             // the current scan's normalised bins (obs[0, bins))
   // Bins the current scan into bins_ (once per reset or step) and pushes it to history_.
   void record_bins();
+  void observe_guard();  // the guard's observe() of this step
 };
 
 }  // namespace cdds::env
