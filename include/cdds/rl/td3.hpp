@@ -37,8 +37,8 @@ struct UpdateStats {
 };
 
 // Wall time (s) of update()'s phases, summed over the updates made while a Td3 had it
-// (Td3::set_profile; cdds bench td3 --profile). With two threads each phase's time includes
-// the wait for the slower of its two sides.
+// (Td3::set_profile; cdds bench td3 --profile). With two threads the times are thread 0's,
+// each phase's waits for thread 1 included.
 struct Td3Profile {
   double sampling = 0;     // update(ReplayBuffer&): copying the sampled columns
   double target = 0;       // steps 1-2: target action and clipped double-Q target
