@@ -47,6 +47,8 @@ all_levels=(
   "glass25|faults.lidar.glass_boxes=0.25"
   "glass50|faults.lidar.glass_boxes=0.5"
   "glass100|faults.lidar.glass_boxes=1"
+  "glass100normal10|faults.lidar.glass_boxes=1 faults.lidar.glass_return=0.1745"
+  "glass100normal20|faults.lidar.glass_boxes=1 faults.lidar.glass_return=0.3491"
   "dust0.1|faults.lidar.spurious=0.001"
   "dust1|faults.lidar.spurious=0.01"
   "dust5|faults.lidar.spurious=0.05"

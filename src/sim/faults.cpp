@@ -14,6 +14,7 @@ FaultSpec parse_faults(io::MapReader& r) {
     x.burst_beams = l.get_in<int>("burst_beams", x.burst_beams, 1, 10000);
     x.incidence_max = l.get_in<double>("incidence_max", x.incidence_max, 0.0, M_PI / 2);
     x.glass_boxes = l.get_in<double>("glass_boxes", x.glass_boxes, 0.0, 1.0);
+    x.glass_return = l.get_in<double>("glass_return", x.glass_return, 0.0, 1.5707);
     x.spurious = l.get_in<double>("spurious", x.spurious, 0.0, 1.0);
     x.latency = l.get_in<int>("latency", x.latency, 0, 100);
     x.scan_drop = l.get_in<double>("scan_drop", x.scan_drop, 0.0, 1.0);

@@ -83,7 +83,7 @@ void LidarScanner::scan(const b2Transform& chair, const std::vector<ObstaclePoly
   dist_.resize(obstacles.size());
   for (size_t k = 0; k < obstacles.size(); ++k) {
     const ObstaclePoly& p = obstacles[k];
-    if (p.glass) continue;
+    if (p.glass && !(faults_.glass_return > 0)) continue;  // glass returns nothing
     const float d = point_polygon_distance(o, p.v);
     if (d <= 0.f || d >= rmax) continue;
     const b2Vec2 c = 0.25f * (p.v[0] + p.v[1] + p.v[2] + p.v[3]);
@@ -119,8 +119,10 @@ void LidarScanner::scan(const b2Transform& chair, const std::vector<ObstaclePoly
   b2RayCastInput in;
   in.p1 = o;
   b2RayCastOutput hit;
+  const float cos_glass = static_cast<float>(std::cos(faults_.glass_return));
   for (int k : order_) {
     const b2Fixture* f = obstacles[k].fixture;
+    const bool glass = obstacles[k].glass;
     const float d = dist_[k];
     for (int i = lo_[k]; i <= hi_[k]; ++i) {
       if (out[i] <= d) continue;  // already shorter than this obstacle can be
@@ -129,6 +131,8 @@ void LidarScanner::scan(const b2Transform& chair, const std::vector<ObstaclePoly
       in.p2.Set(o.x + rmax * dx, o.y + rmax * dy);
       in.maxFraction = out[i] / rmax;
       if (f->RayCast(&hit, in, 0)) {
+        // Glass away from normal incidence: the beam goes on to what is behind it.
+        if (glass && -(dx * hit.normal.x + dy * hit.normal.y) < cos_glass) continue;
         out[i] = hit.fraction * rmax;
         if (incidence) cos_hit_[i] = -(dx * hit.normal.x + dy * hit.normal.y);
       }

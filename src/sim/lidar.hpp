@@ -18,7 +18,8 @@ struct ObstaclePoly {
   b2Vec2 v[4];
   b2Vec2 lo, hi;
   b2Fixture* fixture = nullptr;
-  bool glass = false;  // the LiDAR sees through it (surface: glass, LidarFaults::glass_boxes)
+  bool glass = false;  // the LiDAR sees through it (surface: glass, LidarFaults::glass_boxes),
+                      // except within LidarFaults::glass_return of its normal
   explicit ObstaclePoly(const Rect& r, bool glass = false);
 };
 

@@ -178,6 +178,34 @@ TEST(Faults, GlassReturnsNothingButStopsTheChair) {
   EXPECT_EQ(drawn.scan(), wall.scan());
 }
 
+TEST(Faults, GlassReturnsNearNormalIncidenceWithGlassReturn) {
+  // glass_return = 20 degrees: the glass face 0.15 m ahead of the LiDAR (x = 3.70, y in
+  // [14.8, 15.2]) returns the beams that meet it within 20 degrees of its normal; the beams at
+  // 30-50 degrees still go through it to the wall behind (0.4 m ahead), as the opaque box's
+  // would not.
+  auto chair = std::make_shared<const ChairSpec>();
+  LidarFaults l;
+  l.glass_return = 20 * M_PI / 180;
+  Simulation glass(world(kGlass), chair, lidar(), faults(l));
+  Simulation wall(world(kWall), chair, lidar());
+  glass.reset(4);
+  wall.reset(4);
+  int near = 0, through = 0;
+  for (int i = 0; i < glass.lidar().beams; ++i) {
+    const double a = std::abs(glass.beam_angle(i));
+    const float r = glass.scan()[static_cast<size_t>(i)];
+    if (a < 18 * M_PI / 180) {
+      EXPECT_NEAR(r, 0.15 / std::cos(a), 2e-3) << i;
+      ++near;
+    } else if (a > 30 * M_PI / 180 && a < 50 * M_PI / 180) {
+      EXPECT_EQ(r, wall.scan()[static_cast<size_t>(i)]) << i;
+      ++through;
+    }
+  }
+  EXPECT_GT(near, 50);
+  EXPECT_GT(through, 30);
+}
+
 TEST(Faults, DustReadsRangeMin) {
   LidarFaults l;
   l.spurious = 0.05;

@@ -27,6 +27,10 @@ struct LidarFaults {
   // drawn at reset: glass returns nothing and the beam goes on to what is behind it (as a
   // `surface: glass` in the world file does). Default 0
   double glass_boxes = 0;
+  // rad, [0, pi/2): glass (these boxes and `surface: glass`) returns a beam that meets it
+  // within this of its normal, as real glass reflects a LiDAR's pulse back near normal
+  // incidence; 0 = glass never returns (default)
+  double glass_return = 0;
   double spurious = 0;  // probability, [0, 1], that a beam reads range_min (dust); default 0
   // Control periods, [0, 100], by which the scan a controller gets is old; default 0
   int latency = 0;
