@@ -34,6 +34,7 @@ std::string describe_faults(const EvalFaults& f) {
   if (l.burst_share > 0) add("lidar.burst_beams", l.burst_beams, 0);
   add("lidar.incidence_max", l.incidence_max, 0);
   add("lidar.glass_boxes", l.glass_boxes, 0);
+  add("lidar.glass_return", l.glass_return, 0);
   add("lidar.spurious", l.spurious, 0);
   add("lidar.latency", l.latency, 0);
   add("lidar.scan_drop", l.scan_drop, 0);

@@ -45,7 +45,7 @@ struct LidarFaults {
   // Whether anything above changes the scan.
   bool any() const {
     return dropout > 0 || burst_share > 0 || incidence_max > 0 || glass_boxes > 0 ||
-           spurious > 0 || latency > 0 || scan_drop > 0;
+           glass_return > 0 || spurious > 0 || latency > 0 || scan_drop > 0;
   }
 };
 
