@@ -382,7 +382,7 @@ void FootprintGuard::observe(const float* ranges, double v_chair, double omega_c
     const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
     if (lx * lx + ly * ly > memory2) continue;
     // Inside the footprint: not an obstacle (the chair would be on it), but range noise.
-    if (std::abs(lx) < chair_.length / 2 && std::abs(ly) < chair_.width / 2) continue;
+    if (inside(lx, ly)) continue;
     // Its bearing and range from the LiDAR where the scan was taken.
     const double tx = map_x_[i] - sx, ty = map_y_[i] - sy;
     const double bx = sc * tx + ss * ty - chair_.lidar_x, by = -ss * tx + sc * ty - chair_.lidar_y;
@@ -425,7 +425,7 @@ void FootprintGuard::observe(const float* ranges, double v_chair, double omega_c
     if (lx * lx + ly * ly > reach2) continue;
     // Inside the footprint, as a return placed where the chair was at an old scan can be: not
     // an obstacle (the chair would be on it), and its clearance of 0 would let anything pass.
-    if (std::abs(lx) < chair_.length / 2 && std::abs(ly) < chair_.width / 2) continue;
+    if (inside(lx, ly)) continue;
     work_x_.push_back(static_cast<float>(lx));
     work_y_.push_back(static_cast<float>(ly));
     if (!tol) continue;

@@ -55,7 +55,6 @@ class Pair {
  public:
   Pair(int thread, bool two) : thread_(thread), two_(two) {}
   bool first() const { return thread_ == 0; }
-  bool two() const { return two_; }
   // first() on thread 0 and second() on thread 1; one after the other on one thread.
   template <class F, class G>
   void sides(F&& first, G&& second) const {
@@ -220,13 +219,13 @@ UpdateStats Td3::update(const Batch& b, const ReplayBuffer* from) {
   draw_target_noise(n);
   if (delayed) actor_opt_.begin_step();  // the step counter; the step itself is below
   with_pair(twin, [&](const Pair& pair) {
-    // 1. Target action a' = clip(actor'(s') + clip(noise), -1, 1) on the batch's two halves
-    //    (with two threads each first gathers its half of the sampled columns).
-    if (from != nullptr && !pair.two()) from->gather(batch_, 0, static_cast<int>(n));
+    // 1. Target action a' = clip(actor'(s') + clip(noise), -1, 1) on the batch's two halves,
+    //    each first gathering its half of the sampled columns.
     pair.halves(n, [&](int p, Eigen::Index begin, Eigen::Index cols) {
-      if (from != nullptr && pair.two())
+      if (from != nullptr) {
         from->gather(batch_, static_cast<int>(begin), static_cast<int>(begin + cols));
-      if (from != nullptr) clock.lap(pair, &prof.sampling);
+        if (p == 0) clock.lap(pair, &prof.sampling);
+      }
       target_action(b, p, begin, cols);
     });
     pair.wait();

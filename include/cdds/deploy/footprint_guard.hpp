@@ -213,6 +213,10 @@ class FootprintGuard {
  private:
   // Squared distance (m^2) of a point (x ahead, y left of O, in the footprint's frame) to the
   // footprint, 0 inside.
+  // Whether (x, y) (m, chair frame) lies strictly inside the footprint.
+  bool inside(double x, double y) const {
+    return std::abs(x) < chair_.length / 2 && std::abs(y) < chair_.width / 2;
+  }
   double outside2(double x, double y) const {
     const double ex = std::max(std::abs(x) - chair_.length / 2, 0.0);
     const double ey = std::max(std::abs(y) - chair_.width / 2, 0.0);
