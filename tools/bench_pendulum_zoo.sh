@@ -8,6 +8,10 @@
 #
 # usage: tools/bench_pendulum_zoo.sh [CDDS_BINARY] [SEEDS...]   (default: build/cdds, seeds 1-5)
 # Not part of ctest: it takes minutes (each seed runs 10,000 updates of batch 256).
+# Its anchor is the RL Zoo's published return, not a run: nothing here loads OpenBLAS (cdds does
+# not link it), so OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE, which some machines set, touch none of
+# these figures; cdds runs in the environment the script was started with, and the first line
+# says so.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 cdds="${1:-$here/build/cdds}"
@@ -38,6 +42,10 @@ train:
   threads: 1
 YAML
 
+guards=""
+for v in OPENBLAS_CORETYPE OPENBLAS_L2_SIZE; do [ -z "${!v+x}" ] || guards+=" $v=${!v}"; done
+echo "anchor: the RL Zoo's published TD3 return (-152 +- 90), not run here; no OpenBLAS is loaded (cdds ran with${guards:- neither OPENBLAS_CORETYPE nor OPENBLAS_L2_SIZE set})"
+echo
 echo "| seed | eval mean (10 ep) | eval std | train time (s) |"
 echo "|-----:|------------------:|---------:|---------------:|"
 results=()

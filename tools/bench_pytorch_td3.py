@@ -12,12 +12,31 @@ paper (actor obs-800-600-400-400-2, critic obs-800, then 800->600 plus act->600,
 or small (actor obs-256-256-2, critic [obs; act]-256-256-1), `--hidden` replacing the hidden
 layers of both. Prints each run's iterations per second and their median.
 Debian: apt-get install python3-torch (PyTorch 1.13).
+
+OpenBLAS, which Debian's PyTorch does its products with, reads OPENBLAS_CORETYPE and
+OPENBLAS_L2_SIZE when it is loaded; some machines set them as a guard for old builds
+(OPENBLAS_CORETYPE=Haswell holds it to AVX2 kernels on an AVX-512 CPU). The script starts itself
+again without them before PyTorch is imported, so that OpenBLAS picks its kernel for the CPU,
+and prints the kernel it chose (threadpoolctl, python3-threadpoolctl, else OpenBLAS's
+openblas_get_corename) beside the figures.
 """
 import argparse
 import copy
+import ctypes
+import os
 import statistics
 import sys
 import time
+
+OPENBLAS_GUARDS = ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE")
+# What the guards were when the script was started ("" if neither was set), carried over the
+# restart below so that the header can say what was unset.
+_WAS = "BENCH_PYTORCH_TD3_UNSET"
+if any(v in os.environ for v in OPENBLAS_GUARDS):
+    env = {k: v for k, v in os.environ.items() if k not in OPENBLAS_GUARDS}
+    env[_WAS] = " ".join(f"{v}={os.environ[v]}" for v in OPENBLAS_GUARDS if v in os.environ)
+    os.execve(sys.executable, [sys.executable] + sys.argv, env)
+UNSET = os.environ.pop(_WAS, "")
 
 try:
     import torch
@@ -25,6 +44,32 @@ try:
     import torch.nn.functional as F
 except ImportError:
     sys.exit("bench_pytorch_td3.py: PyTorch is missing (Debian: apt-get install python3-torch)")
+
+
+def blas_kernels():
+    """The BLAS libraries loaded into this process and the kernel (core) each runs, as
+    "openblas 0.3.21 Cooperlake"; PyTorch's own BLAS_INFO if none is found."""
+    found = []
+    try:
+        from threadpoolctl import threadpool_info
+        for lib in threadpool_info():
+            if lib.get("user_api") == "blas":
+                found.append(f"{lib.get('internal_api')} {lib.get('version')} "
+                             f"{lib.get('architecture')} ({lib.get('filepath')})")
+    except ImportError:
+        with open("/proc/self/maps") as maps:
+            paths = sorted({line.split()[-1] for line in maps if "openblas" in line and ".so" in line})
+        for path in paths:
+            try:
+                name = ctypes.CDLL(path).openblas_get_corename
+            except (OSError, AttributeError):
+                continue
+            name.restype = ctypes.c_char_p
+            found.append(f"openblas {name().decode()} ({path})")
+    if not found:
+        blas = [x for x in torch.__config__.show().splitlines() if "BLAS_INFO" in x]
+        found.append(f"no OpenBLAS loaded; PyTorch's {blas[0].strip() if blas else 'BLAS unknown'}")
+    return "; ".join(found)
 
 
 class Actor(nn.Module):
@@ -126,6 +171,11 @@ def main():
     print(f"bench_pytorch_td3: PyTorch {torch.__version__}, preset {args.preset}"
           f"{' with --hidden' if args.hidden else ''}, obs {obs}, batch {args.batch}, "
           f"{args.threads} threads, {args.runs} x {args.iters} iterations")
+    print(f"  BLAS: {blas_kernels()}")
+    still = " ".join(f"{v}={os.environ[v]}" for v in OPENBLAS_GUARDS if v in os.environ)
+    print(f"  OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE: "
+          f"{'set, ' + still if still else 'unset'}"
+          f"{f' (were {UNSET} when started)' if UNSET else ' (neither was set)'}")
     rates = []
     for run in range(args.runs):
         t0 = time.perf_counter()

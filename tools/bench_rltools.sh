@@ -8,7 +8,12 @@
 #   RLTOOLS_DIR  a checkout of github.com/rl-tools/rl-tools (its include/ and src/ are read,
 #                nothing of it enters cdds); the example is built into a temporary directory
 #                with -Ofast -march=ARCH (default x86-64-v3) and Debian's OpenBLAS, as its
-#                README recommends, and run with OPENBLAS_NUM_THREADS=1
+#                README recommends, and run with OPENBLAS_NUM_THREADS=1 and without
+#                OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE (some machines set them as a guard for old
+#                OpenBLAS builds; OPENBLAS_CORETYPE=Haswell holds it to AVX2 kernels on an
+#                AVX-512 CPU), so that OpenBLAS picks its kernel for the CPU; OPENBLAS_VERBOSE=2
+#                makes it name that kernel ("Core: ..."), printed beside each run's time. cdds
+#                runs in the environment the script was started with.
 #   --cdds       the cdds binary (default build/cdds)
 #   --runs       runs of each (default 5)
 #   --products   cdds's networks.products (default ordered, docs/td3.md "Ordered products")
@@ -66,15 +71,22 @@ YAML
 wall() { /usr/bin/time -f %e -o "$tmp/t" "$@" > "$tmp/out" 2>&1 || { cat "$tmp/out" >&2; exit 1; }; cat "$tmp/t"; }
 median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }
 echo "CPU: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //'), load $(cut -d' ' -f1 /proc/loadavg)"
-: > "$tmp/rlt"; : > "$tmp/cdds"; : > "$tmp/ret"
+guards=""
+for v in OPENBLAS_CORETYPE OPENBLAS_L2_SIZE; do [ -z "${!v+x}" ] || guards+=" $v=${!v}"; done
+echo "RLtools runs with OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE unset (here:${guards:- neither set}), cdds in this environment"
+: > "$tmp/rlt"; : > "$tmp/cdds"; : > "$tmp/ret"; : > "$tmp/core"
 for r in $(seq "$runs"); do
-  t=$(OPENBLAS_NUM_THREADS=1 wall "$tmp/pendulum_td3"); echo "$t" >> "$tmp/rlt"
+  t=$(wall env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE OPENBLAS_NUM_THREADS=1 OPENBLAS_VERBOSE=2 \
+    "$tmp/pendulum_td3"); echo "$t" >> "$tmp/rlt"
   ret=$(grep -o 'Mean return: [-0-9.]*' "$tmp/out" | tail -1 | cut -d' ' -f3)
-  echo "run $r: RLtools $t s (return $ret)"
+  core=$(grep -o 'Core: [A-Za-z0-9_]*' "$tmp/out" | head -1 | cut -d' ' -f2)
+  core=${core:-unknown}; echo "$core" >> "$tmp/core"
+  echo "run $r: RLtools $t s (return $ret, OpenBLAS core $core)"
   t=$(OMP_NUM_THREADS=1 wall "$cdds" bench pendulum --config "$tmp/cdds.yaml" --seed "$r"); echo "$t" >> "$tmp/cdds"
   ret=$(grep -o 'eval_mean [-0-9.]*' "$tmp/out" | tail -1 | cut -d' ' -f2)
   echo "run $r: cdds    $t s (seed $r, return $ret)"; echo "$ret" >> "$tmp/ret"
 done
 a=$(median < "$tmp/rlt") b=$(median < "$tmp/cdds")
 echo "cdds mean return over seeds 1-$runs: $(grep -h . "$tmp/ret" | awk '{s+=$1} END {printf "%.1f", s/NR}')"
+echo "RLtools' OpenBLAS core: $(sort -u "$tmp/core" | paste -sd, -)"
 echo "median: RLtools $a s, cdds $b s: cdds is $(awk -v a="$a" -v b="$b" 'BEGIN {printf "%.2f", a / b}')x RLtools' speed"

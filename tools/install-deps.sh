@@ -41,6 +41,7 @@ packages=(
   python3-optuna     # Optuna: the TPE and random samplers and the median pruner of tools/sweep.sh
   python3-onnx python3-numpy  # onnx.checker and a numpy evaluator: cdds export --onnx's test
   libopenblas-dev    # OpenBLAS: the RLtools anchor of tools/bench_rltools.sh (docs/td3.md)
+  python3-torch python3-threadpoolctl  # PyTorch 1.13 and its BLAS's kernel: tools/bench_pytorch_td3.py
   libsdl2-dev        # SDL2: cdds drive's window, game controllers and keyboard
   xvfb xauth         # Xvfb: cdds drive's window test without a screen
   "${cross_packages[@]}"

@@ -25,6 +25,11 @@ sweep_test(sweep_eval_test cli 300)
 sweep_test(select_actor_test cli 300)
 sweep_test(guard_stress_test cli 300)
 sweep_test(bench_train_test cli 300)
+# The anchors' scripts run OpenBLAS without OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE and name its
+# kernel (issue 37); nothing is timed. Skipped (77) without OpenBLAS or PyTorch.
+sweep_test(bench_anchors_test cli 120)
+sweep_test(bench_pytorch_anchor_test cli 120)
+set_tests_properties(bench_anchors_test bench_pytorch_anchor_test PROPERTIES SKIP_RETURN_CODE 77)
 
 # The real engines (label cluster): a private one-node Slurm cluster and sshd logins on
 # 127.0.0.1, started and stopped by the tests themselves (slurm_cluster.sh, ssh_logins.sh).
