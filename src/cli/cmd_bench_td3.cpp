@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <utility>
@@ -50,23 +51,70 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// OpenBLAS reads OPENBLAS_CORETYPE (which names its kernel instead of the one it would pick for
+// the CPU) and OPENBLAS_L2_SIZE when it is loaded and initialised. Some machines set both as a
+// guard for old builds (OPENBLAS_CORETYPE=Haswell runs AVX2 kernels on an AVX-512 CPU), which
+// would hold the peak back; they are unset while OpenBLAS is loaded and used here, and put back
+// afterwards, so nothing else cdds measures sees a changed environment.
+constexpr const char* kOpenBlasGuards[] = {"OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE"};
+
+class OpenBlasGuardsUnset {
+ public:
+  OpenBlasGuardsUnset() {
+    for (const char* name : kOpenBlasGuards) {
+      if (const char* v = std::getenv(name)) {
+        saved_.emplace_back(name, v);
+        unsetenv(name);
+      }
+    }
+  }
+  ~OpenBlasGuardsUnset() {
+    for (const auto& [name, value] : saved_) setenv(name.c_str(), value.c_str(), 1);
+  }
+  OpenBlasGuardsUnset(const OpenBlasGuardsUnset&) = delete;
+  OpenBlasGuardsUnset& operator=(const OpenBlasGuardsUnset&) = delete;
+  // "OPENBLAS_CORETYPE=Haswell OPENBLAS_L2_SIZE=512", or "" if neither was set.
+  std::string described() const {
+    std::string d;
+    for (const auto& [name, value] : saved_) d += (d.empty() ? "" : " ") + name + "=" + value;
+    return d;
+  }
+
+ private:
+  std::vector<std::pair<std::string, std::string>> saved_;
+};
+
 // The fp32 GFLOP/s of an n x n x n sgemm on `threads` threads, median of 5 after one warm-up:
 // what the machine's cores reach on the largest, best-blocked product. OpenBLAS's where its
-// library can be loaded (libopenblas-dev; its kernels are picked for the CPU at run time),
-// else Eigen's, which the x86-64-v3 build fixes at AVX2 even on an AVX-512 CPU. `source`
-// names the one used.
-double sgemm_gflops(int n, int threads, std::string* source) {
+// library can be loaded (libopenblas-dev; its kernels are picked for the CPU at run time, with
+// OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE unset while it loads and runs), else Eigen's, which the
+// x86-64-v3 build fixes at AVX2 even on an AVX-512 CPU. `source` names the one used, OpenBLAS
+// with the kernel (core) it chose; `note` says what was unset, or that OpenBLAS was already
+// loaded (its core then chosen with the environment the process started with).
+double sgemm_gflops(int n, int threads, std::string* source, std::string* note) {
   using Sgemm = void (*)(int, int, int, int, int, int, float, const float*, int, const float*, int,
                          float, float*, int);
   using SetThreads = void (*)(int);
+  using CoreName = const char* (*)();
+  OpenBlasGuardsUnset guards;
+  const bool loaded_before = dlopen("libopenblas.so.0", RTLD_NOW | RTLD_NOLOAD) != nullptr;
   void* blas = dlopen("libopenblas.so.0", RTLD_NOW | RTLD_LOCAL);
   Sgemm sgemm = blas != nullptr ? reinterpret_cast<Sgemm>(dlsym(blas, "cblas_sgemm")) : nullptr;
   auto set_threads = blas != nullptr
                          ? reinterpret_cast<SetThreads>(dlsym(blas, "openblas_set_num_threads"))
                          : nullptr;
+  auto core_name = blas != nullptr
+                       ? reinterpret_cast<CoreName>(dlsym(blas, "openblas_get_corename"))
+                       : nullptr;
+  note->clear();
   if (sgemm != nullptr && set_threads != nullptr) {
     set_threads(threads);
-    *source = "OpenBLAS";
+    const char* core = core_name != nullptr ? core_name() : nullptr;
+    *source = std::string("OpenBLAS ") + (core != nullptr ? core : "(core unknown)");
+    if (loaded_before)
+      *note = "OpenBLAS was loaded before the peak, its core chosen in the starting environment";
+    else if (!guards.described().empty())
+      *note = guards.described() + " unset for OpenBLAS";
   } else {
     sgemm = nullptr;
     Eigen::setNbThreads(threads);
@@ -91,7 +139,7 @@ double sgemm_gflops(int n, int threads, std::string* source) {
 
 // The FMA units' rate as the ordered products reach it: a 64 x 6 x 256 product, whose operands
 // stay in L1, on `threads` threads at once, median of 3 runs of 20,000. A large sgemm may not
-// have the CPU's widest kernel (Debian's OpenBLAS 0.3.21 runs AVX2 kernels on a Zen 5).
+// have the CPU's widest kernel (Eigen's, without OpenBLAS, is AVX2 in the x86-64-v3 build).
 double ordered_kernel_gflops(int threads) {
   constexpr int m = 64, n = 6, k = 256, reps = 20000;
   std::vector<double> rates;
@@ -195,13 +243,14 @@ void run_bench_td3(const BenchTd3Options& o) {
     }
   }
   if (o.peak_n > 0) {
-    std::string source;
-    const double sgemm = sgemm_gflops(o.peak_n, threads, &source);
+    std::string source, note;
+    const double sgemm = sgemm_gflops(o.peak_n, threads, &source, &note);
     const double kernel = ordered_kernel_gflops(threads);
+    if (!note.empty()) std::printf("  (%s)\n", note.c_str());
     std::printf("peak: %d^3 sgemm (%s) on %d threads %.1f GFLOP/s, ordered_gemm in L1 (%s) "
-                "%.1f GFLOP/s; this is %.0f %% of the higher\n",
+                "%.1f GFLOP/s; this is %.0f %% of the sgemm, %.0f %% of the higher\n",
                 o.peak_n, source.c_str(), threads, sgemm, nn::ordered_gemm_isa(), kernel,
-                100.0 * gflops / std::max(sgemm, kernel));
+                100.0 * gflops / sgemm, 100.0 * gflops / std::max(sgemm, kernel));
   }
 }
 
