@@ -66,8 +66,49 @@ b2Vec2 LidarScanner::origin(const b2Transform& chair) const {
   return b2Mul(chair, b2Vec2(static_cast<float>(spec_.mount_x), static_cast<float>(spec_.mount_y)));
 }
 
+void LidarScanner::scan_circles(const b2Transform& chair, const std::vector<Circle>& people,
+                                bool spans, float* out, float* cos_hit) const {
+  const int n = spec_.beams;
+  const double rmax = spec_.range_max;
+  const b2Vec2 of = origin(chair);
+  const double ox = of.x, oy = of.y;
+  const double heading = std::atan2(chair.q.s, chair.q.c);
+  for (const Circle& c : people) {
+    const double cx = c.center.x - ox, cy = c.center.y - oy;
+    const double dist = std::hypot(cx, cy);
+    if (dist - c.radius >= rmax) continue;
+    int i0 = 0, i1 = n - 1;
+    if (spans && dist > c.radius) {  // the beams the disc can cover, one of margin each side
+      const double rel = std::remainder(std::atan2(cy, cx) - heading, 2 * M_PI);
+      const double half = std::asin(c.radius / dist);
+      i0 = n, i1 = -1;
+      for (double shift : {-2 * M_PI, 0.0, 2 * M_PI}) {
+        const double a0 = rel - half + shift + spec_.fov / 2, a1 = rel + half + shift + spec_.fov / 2;
+        const int lo = std::max(0, static_cast<int>(std::floor(a0 / step_ - 0.5)));
+        const int hi = std::min(n - 1, static_cast<int>(std::ceil(a1 / step_ - 0.5)));
+        if (lo <= hi) i0 = std::min(i0, lo), i1 = std::max(i1, hi);
+      }
+    }
+    for (int i = i0; i <= i1; ++i) {
+      const double dx = static_cast<double>(chair.q.c) * cos_[i] - static_cast<double>(chair.q.s) * sin_[i];
+      const double dy = static_cast<double>(chair.q.s) * cos_[i] + static_cast<double>(chair.q.c) * sin_[i];
+      const double b = dx * cx + dy * cy;
+      if (dist <= c.radius) {  // the sensor inside a body: it sees nothing on that side
+        if (b > 0) out[i] = static_cast<float>(spec_.range_min);
+        continue;
+      }
+      const double disc = b * b - (dist * dist - c.radius * c.radius);
+      if (disc < 0) continue;
+      const double t = b - std::sqrt(disc);
+      if (t <= 0 || t >= out[i]) continue;
+      out[i] = static_cast<float>(t);
+      if (cos_hit) cos_hit[i] = static_cast<float>(-(dx * (dx * t - cx) + dy * (dy * t - cy)) / c.radius);
+    }
+  }
+}
+
 void LidarScanner::scan(const b2Transform& chair, const std::vector<ObstaclePoly>& obstacles,
-                        float* out) {
+                        const std::vector<Circle>& people, float* out) {
   const int n = spec_.beams;
   const float rmax = static_cast<float>(spec_.range_max);
   const b2Vec2 o = origin(chair);
@@ -138,6 +179,7 @@ void LidarScanner::scan(const b2Transform& chair, const std::vector<ObstaclePoly
       }
     }
   }
+  if (!people.empty()) scan_circles(chair, people, true, out, incidence ? cos_hit_.data() : nullptr);
   if (incidence) {
     const float cos_max = static_cast<float>(std::cos(faults_.incidence_max));
     for (int i = 0; i < n; ++i)
@@ -148,7 +190,8 @@ void LidarScanner::scan(const b2Transform& chair, const std::vector<ObstaclePoly
 }
 
 void LidarScanner::scan_world(const b2World& world, const b2Transform& chair,
-                              uint16 chair_category, float* out) const {
+                              uint16 chair_category, const std::vector<Circle>& people,
+                              float* out) const {
   const float rmax = static_cast<float>(spec_.range_max);
   const float rmin = static_cast<float>(spec_.range_min);
   const b2Vec2 o = origin(chair);
@@ -158,8 +201,10 @@ void LidarScanner::scan_world(const b2World& world, const b2Transform& chair,
     const float dy = chair.q.s * cos_[i] + chair.q.c * sin_[i];
     cb.fraction_ = 1.f;
     world.RayCast(&cb, o, b2Vec2(o.x + rmax * dx, o.y + rmax * dy));
-    out[i] = std::clamp(cb.fraction_ * rmax, rmin, rmax);
+    out[i] = cb.fraction_ * rmax;
   }
+  scan_circles(chair, people, false, out, nullptr);
+  for (int i = 0; i < spec_.beams; ++i) out[i] = std::clamp(out[i], rmin, rmax);
 }
 
 void LidarScanner::add_noise(Rng& rng, float* out) const {

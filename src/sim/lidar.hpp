@@ -7,6 +7,7 @@
 
 #include "cdds/core/rng.hpp"
 #include "cdds/sim/chair_spec.hpp"
+#include "cdds/sim/crowd.hpp"
 #include "cdds/sim/faults.hpp"
 #include "cdds/sim/geometry.hpp"
 
@@ -37,10 +38,13 @@ class LidarScanner {
   // Noise-free ranges (m), clipped to [range_min, range_max], into out[0..beams). Glass
   // obstacles are skipped; with faults.incidence_max > 0, a beam whose nearest hit meets the
   // surface farther than that from its normal reads range_max (no return). scan_world() knows
-  // neither (the reference is the opaque world).
-  void scan(const b2Transform& chair, const std::vector<ObstaclePoly>& obstacles, float* out);
+  // neither (the reference is the opaque world). `people` are discs (bodies or legs, not in the
+  // b2World) both add by the exact ray-circle intersection; a disc that holds the sensor blocks
+  // the beams of its half-plane (range_min).
+  void scan(const b2Transform& chair, const std::vector<ObstaclePoly>& obstacles,
+            const std::vector<Circle>& people, float* out);
   void scan_world(const b2World& world, const b2Transform& chair, uint16 chair_category,
-                  float* out) const;
+                  const std::vector<Circle>& people, float* out) const;
   // Adds N(0, sigma^2) to every beam that hit something (then re-clips); draws are made for every
   // beam so that the random stream does not depend on the scene.
   void add_noise(Rng& rng, float* out) const;
@@ -51,6 +55,9 @@ class LidarScanner {
 
  private:
   b2Vec2 origin(const b2Transform& chair) const;
+  // Clips out[lo..hi] to the discs; with `cos_hit`, each clipped beam's incidence cosine.
+  void scan_circles(const b2Transform& chair, const std::vector<Circle>& people, bool spans,
+                    float* out, float* cos_hit) const;
   LidarSpec spec_;
   LidarFaults faults_;
   double step_;                        // rad between beams

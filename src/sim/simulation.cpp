@@ -21,6 +21,7 @@ constexpr int kPositionIterations = 2;
 constexpr int kStartDraws = 1000;
 constexpr double kStartMargin = 0.02;  // m, min free gap around a drawn start footprint
 constexpr uint64_t kFaultStream = 0xfa017;  // the faults' random stream, derived from the seed
+constexpr uint64_t kPeopleStream = 0x9e091e;  // the people's random stream
 
 }  // namespace
 
@@ -95,6 +96,7 @@ Simulation::Simulation(std::shared_ptr<const WorldSpec> world,
   scan_.assign(lidar_spec_->beams, static_cast<float>(lidar_spec_->range_max));
   listener_ = std::make_unique<ContactListener>(&collided_);
   scanner_ = std::make_unique<detail::LidarScanner>(*lidar_spec_, faults_->lidar);
+  crowd_ = std::make_unique<Crowd>(std::shared_ptr<const PeopleSpec>(world_spec_, &world_spec_->people));
   const LidarFaults& lf = faults_->lidar;
   lidar_faults_ = lf.dropout > 0 || lf.burst_share > 0 || lf.spurious > 0 || lf.latency > 0 ||
                   lf.scan_drop > 0;
@@ -113,7 +115,8 @@ double Simulation::beam_angle(int i) const { return scanner_->beam_angle(i); }
 
 std::vector<float> Simulation::reference_scan() const {
   std::vector<float> out(lidar_spec_->beams);
-  scanner_->scan_world(*b2world_, chair_body_->GetTransform(), kChairCategory, out.data());
+  scanner_->scan_world(*b2world_, chair_body_->GetTransform(), kChairCategory, circles_,
+                       out.data());
   return out;
 }
 
@@ -135,6 +138,16 @@ double Simulation::footprint_clearance(const Pose& pose) const {
 }
 
 double Simulation::nearest_obstacle_distance() const { return footprint_clearance(pose()); }
+
+double Simulation::nearest_person_distance() const {
+  return crowd_->distance_to(footprint_rect(*chair_spec_, pose()));
+}
+
+ChairMotion Simulation::chair_motion() const {
+  const Pose p = pose();
+  const b2Vec2 v = chair_body_->GetLinearVelocity();
+  return {footprint_rect(*chair_spec_, p), {p.x, p.y}, {v.x, v.y}, chair_body_->GetAngularVelocity()};
+}
 
 Pose Simulation::draw_start() {
   const StartSpec& s = world_spec_->start;
@@ -263,6 +276,13 @@ void Simulation::do_reset(uint64_t seed, const Pose* given) {
   v_ = omega_ = 0;
   time_ = 0;
   collided_ = footprint_clearance(start) <= 0;
+  hit_person_ = false;
+  if (world_spec_->people.any()) {
+    crowd_obstacles_ = world_spec_->obstacles;
+    crowd_obstacles_.insert(crowd_obstacles_.end(), door_rects_.begin(), door_rects_.end());
+    crowd_obstacles_.insert(crowd_obstacles_.end(), boxes_.begin(), boxes_.end());
+    crowd_->reset(derive_seed(seed, kPeopleStream), crowd_obstacles_, chair_motion());
+  }
   history_count_ = 0;
   measured_age_ = 0;
   take_scan();
@@ -279,6 +299,7 @@ void Simulation::step(double v_ref, double omega_ref) {
   commands_.left = std::clamp((v_ref - omega_ref * c.d) / c.wheel_radius, -c.wheel_speed_max,
                               c.wheel_speed_max);
   collided_ = false;
+  hit_person_ = false;
   const double dt = c.control_period / c.substeps;
   double heading_c = 1, heading_s = 0;  // heading the last sub-step's velocity was set along
   for (int k = 0; k < c.substeps; ++k) {
@@ -292,6 +313,8 @@ void Simulation::step(double v_ref, double omega_ref) {
     chair_body_->SetLinearVelocity(b2Vec2(vo * heading_c, vo * heading_s));
     chair_body_->SetAngularVelocity(wo);
     b2world_->Step(dt, kVelocityIterations, kPositionIterations);
+    if (!crowd_->empty() && crowd_->step(time_ + k * dt, dt, chair_motion()))
+      collided_ = hit_person_ = true;
   }
   time_ += c.control_period;
   // Measured speeds: Box2D's velocities after the last sub-step (changed only by contacts), the
@@ -304,7 +327,8 @@ void Simulation::step(double v_ref, double omega_ref) {
 }
 
 void Simulation::take_scan() {
-  scanner_->scan(chair_body_->GetTransform(), polys_, scan_.data());
+  crowd_->visible_circles(circles_);
+  scanner_->scan(chair_body_->GetTransform(), polys_, circles_, scan_.data());
   scanner_->add_noise(rng_, scan_.data());
 }
 

@@ -4,67 +4,21 @@
 #include <sstream>
 
 #include "cdds/io/yaml_reader.hpp"
+#include "world_reading.hpp"
 
 namespace cdds::sim {
 
 namespace {
 
 using io::MapReader;
-
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
-bool read_pair(const YAML::Node& n, double& a, double& b) {
-  if (!n.IsSequence() || n.size() != 2) return false;
-  try {
-    a = n[0].as<double>();
-    b = n[1].as<double>();
-  } catch (const YAML::Exception&) {
-    return false;
-  }
-  return std::isfinite(a) && std::isfinite(b);
-}
-
-// A point [x, y]; `required` or else `def`.
-Vec2 read_point(MapReader& r, const std::string& key, bool required, Vec2 def = {}) {
-  const YAML::Node n = r.raw(key);
-  if (!n.IsDefined() || n.IsNull()) {
-    if (required) r.fail(key, "required key is missing");
-    return def;
-  }
-  Vec2 p;
-  if (!read_pair(n, p.x, p.y)) r.fail(key, "expected a point [x, y] in metres");
-  return p;
-}
-
-// A range [lo, hi] with lo <= hi.
-void read_range(MapReader& r, const std::string& key, double& lo, double& hi) {
-  const YAML::Node n = r.raw(key);
-  if (!n.IsDefined() || n.IsNull()) return;
-  if (!read_pair(n, lo, hi)) r.fail(key, "expected a range [min, max]");
-  if (lo > hi) r.fail(key, "min " + num(lo) + " is greater than max " + num(hi));
-}
-
-// A region [[x0, y0], [x1, y1]] with x0 < x1, y0 < y1.
-bool read_region(MapReader& r, const std::string& key, Vec2& lo, Vec2& hi) {
-  const YAML::Node n = r.raw(key);
-  if (!n.IsDefined() || n.IsNull()) return false;
-  if (!n.IsSequence() || n.size() != 2 || !read_pair(n[0], lo.x, lo.y) ||
-      !read_pair(n[1], hi.x, hi.y))
-    r.fail(key, "expected a region [[x0, y0], [x1, y1]]");
-  if (!(lo.x < hi.x && lo.y < hi.y))
-    r.fail(key, "the first corner must be below and left of the second");
-  return true;
-}
-
-double positive(MapReader& r, const std::string& key, double def) {
-  const double v = r.get<double>(key, def);
-  if (!(v > 0) || !std::isfinite(v)) r.fail(key, "must be a positive length, got " + num(v));
-  return v;
-}
+using detail::check_in_arena;
+using detail::in_arena;
+using detail::num;
+using detail::positive;
+using detail::read_pair;
+using detail::read_point;
+using detail::read_range;
+using detail::read_region;
 
 double dist(Vec2 a, Vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
@@ -80,16 +34,6 @@ Rect segment_rect(Vec2 a, Vec2 b, double thickness, double cap_a, double cap_b) 
   rc.half_h = thickness / 2;
   rc.angle = std::atan2(uy, ux);
   return rc;
-}
-
-bool in_arena(const WorldSpec& w, Vec2 p) {
-  return p.x >= 0 && p.x <= w.width && p.y >= 0 && p.y <= w.height;
-}
-
-void check_in_arena(MapReader& r, const std::string& key, const WorldSpec& w, Vec2 p) {
-  if (!in_arena(w, p))
-    r.fail(key, "point (" + num(p.x) + ", " + num(p.y) + ") lies outside the arena [0, " +
-                    num(w.width) + "] x [0, " + num(w.height) + "]");
 }
 
 Rect read_rect(MapReader& e) {
@@ -315,6 +259,12 @@ void mirror_x(WorldSpec& w) {
   st.heading_lo = M_PI - st.heading_hi;
   st.heading_hi = M_PI - heading_lo;
   for (auto& p : w.route) flip(p);
+  for (auto& person : w.people.people)
+    for (auto& wp : person.route) flip(wp.at);
+  for (auto& f : w.people.flows) {
+    flip_region(f.from_lo, f.from_hi);
+    flip_region(f.to_lo, f.to_hi);
+  }
   flip(w.goal.center);
   flip_region(w.goal.lo, w.goal.hi);
   w.obstacles.clear();
@@ -344,6 +294,7 @@ WorldSpec parse_doc(const io::YamlDoc& doc) {
   parse_random_boxes(r, w);
   parse_start(r, w);
   parse_route_and_goal(r, w);
+  detail::parse_people(r, w);
   if (r.get<bool>("mirror", false)) mirror_x(w);
   r.raw("eval");  // the evaluation's section (cdds::eval reads it), not the simulator's
   r.finish();

@@ -12,6 +12,7 @@
 
 #include "cdds/core/rng.hpp"
 #include "cdds/sim/chair_spec.hpp"
+#include "cdds/sim/crowd.hpp"
 #include "cdds/sim/faults.hpp"
 #include "cdds/sim/geometry.hpp"
 #include "cdds/sim/world_spec.hpp"
@@ -85,8 +86,15 @@ class Simulation {
   Pose pose() const;
   double v() const { return v_; }          // m/s, measured forward speed of O
   double omega() const { return omega_; }  // rad/s, measured rotational speed
-  // True if a contact between the chair and an obstacle began during the last step (or reset).
+  // True if a contact between the chair and an obstacle began during the last step (or reset),
+  // or the chair caused a contact with a person (cdds/sim/crowd.hpp).
   bool collided() const { return collided_; }
+  // True if the last step's collision was a chair-caused contact with a person.
+  bool hit_person() const { return hit_person_; }
+  // The people of this episode (empty in a world without people).
+  const Crowd& crowd() const { return *crowd_; }
+  // m, distance from the chair's footprint to the nearest person's body (+inf without people).
+  double nearest_person_distance() const;
   // m, exact distance from the chair's footprint to the nearest obstacle (0 when touching).
   double nearest_obstacle_distance() const;
   // What the motors were commanded in the last step.
@@ -122,6 +130,8 @@ class Simulation {
   Pose draw_start();
   void do_reset(uint64_t seed, const Pose* start);
   void take_scan();
+  // The chair as the crowd sees it now.
+  ChairMotion chair_motion() const;
   // The measured scan and speeds of this reset/step (faults).
   void measure();
 
@@ -141,6 +151,9 @@ class Simulation {
   b2Body* chair_body_ = nullptr;
   std::unique_ptr<ContactListener> listener_;
   std::unique_ptr<detail::LidarScanner> scanner_;
+  std::unique_ptr<Crowd> crowd_;
+  std::vector<Circle> circles_;  // what the LiDAR sees of the people now
+  std::vector<Rect> crowd_obstacles_;  // reset scratch: this episode's obstacles
   Rng rng_;
 
   std::vector<float> scan_;
@@ -155,6 +168,7 @@ class Simulation {
   double v_ = 0, omega_ = 0;
   double time_ = 0;
   bool collided_ = false;
+  bool hit_person_ = false;
 };
 
 }  // namespace cdds::sim

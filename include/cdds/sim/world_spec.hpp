@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cdds/sim/geometry.hpp"
+#include "cdds/sim/people_spec.hpp"
 
 namespace cdds::sim {
 
@@ -98,6 +99,7 @@ struct WorldSpec {
   StartSpec start;                // start pose
   std::vector<Vec2> route;        // m, user route waypoints (may be empty)
   GoalSpec goal;                  // goal region (may be none)
+  PeopleSpec people;              // people on routes and flows (cdds/sim/people_spec.hpp); none
 
   // Derived: every static obstacle as a rectangle (boundary walls, walls, door wall pieces,
   // rectangle walls, boxes), in that order. The pieces of doors of random width are not here:
