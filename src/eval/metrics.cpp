@@ -89,7 +89,7 @@ RunMetrics compute_metrics(const RunRecord& run, double clear_distance) {
     dv += ev;
     dw += ew;
     if (s.guarded) ++m.guarded_steps;
-    if (s.nearest > clear_distance) {
+    if (std::min(s.nearest, s.nearest_person) > clear_distance) {
       dv_clear += ev;
       dw_clear += ew;
       ++m.clear_steps;
@@ -100,6 +100,22 @@ RunMetrics compute_metrics(const RunRecord& run, double clear_distance) {
   m.dev_omega = n ? dw / n : nan;
   m.dev_v_clear = m.clear_steps ? dv_clear / m.clear_steps : nan;
   m.dev_omega_clear = m.clear_steps ? dw_clear / m.clear_steps : nan;
+
+  m.chair_caused = run.person_collision ? 1 : 0;
+  m.person_caused = run.person_caused;
+  m.walking_lost = run.walking_lost;
+  m.min_person_distance = std::numeric_limits<double>::infinity();
+  size_t intimate = 0, personal = 0;
+  for (const StepRecord& s : run.steps) {
+    m.min_person_distance = std::min(m.min_person_distance, s.nearest_person);
+    intimate += s.nearest_person < kIntimateDistance ? 1 : 0;
+    personal += s.nearest_person < kPersonalDistance ? 1 : 0;
+    const bool pushing = std::abs(s.v_user) > kPushingSpeed || std::abs(s.omega_user) > kPushingTurn;
+    if (pushing && std::abs(s.v) < kFrozenSpeed && std::abs(s.omega) < kFrozenTurn)
+      m.time_frozen += run.dt;
+  }
+  m.intimate_share = n ? double(intimate) / n : nan;
+  m.personal_share = n ? double(personal) / n : nan;
   return m;
 }
 

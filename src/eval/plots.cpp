@@ -11,6 +11,7 @@ namespace cdds::eval {
 namespace {
 
 constexpr double kLegendHeight = 28;  // px above a map for the legend
+constexpr double kMarkSpacing = 0.3;  // m, a person's time marks at least this far apart
 
 void draw_rects(Svg& svg, const PlotFrame& f, const std::vector<sim::Rect>& rects,
                 const std::string& style) {
@@ -170,6 +171,96 @@ std::string run_svg(const std::vector<Scenario>& scenarios, size_t index, int ru
   }
   const double x = draw_legend(m.svg, options, labels);
   m.svg.text(x, 18, "run " + std::to_string(run), R"(font-weight="bold")");
+  return m.svg.str();
+}
+
+std::vector<int> people_pictured_runs(const std::vector<Scenario>& scenarios, size_t index,
+                                      const EvalOptions& options,
+                                      const std::vector<JobResult>& results) {
+  std::vector<int> out;
+  if (!scenarios[index].world->people.any()) return out;
+  std::vector<bool> collided(static_cast<size_t>(options.runs), false);
+  for (const JobResult& r : results)
+    if (nominal_run_of(r, index) && r.record.outcome == Outcome::kCollision)
+      collided[static_cast<size_t>(r.job.run)] = true;
+  for (int k = 0; k < options.runs && out.size() < kMaxRunPictures; ++k)
+    if (k == 0 || collided[static_cast<size_t>(k)]) out.push_back(k);
+  return out;
+}
+
+std::string people_run_svg(const std::vector<Scenario>& scenarios, size_t index, int run,
+                           size_t controller, const EvalOptions& options,
+                           const std::vector<JobResult>& results) {
+  const sim::WorldSpec& w = *scenarios[index].world;
+  MapPlot m = map_plot(w);
+  draw_world(m.svg, m.frame, w);
+  const JobResult* found = nullptr;
+  for (const JobResult& r : results)
+    if (nominal_run_of(r, index) && r.job.run == run && r.job.controller == controller) found = &r;
+  const std::string name = options.controllers[controller];
+  const std::string colour = series_colour(name, controller);
+  if (!found) return m.svg.str();
+  const RunRecord& rec = found->record;
+  draw_rects(m.svg, m.frame, rec.random_boxes, R"(fill="#555555" stroke="none")");
+  const double end = std::max(rec.end_time, 1e-9);
+  auto opacity = [&](double t) { return svg_num(0.15 + 0.85 * std::clamp(t / end, 0.0, 1.0), 2); };
+  auto mark = [&](double x, double y, double t, const std::string& fill) {
+    m.svg.circle(x, y, 2.5, "fill=\"" + fill + "\"");
+    m.svg.text(x + 3, y - 3, svg_num(t, 0), R"(font-size="9" fill="#333333")");
+  };
+  // The people, each a path of segments fading in with time.
+  // (A person standing still gets one mark, at the time they were first there.)
+  std::map<int, std::vector<const PersonSample*>> by_person;
+  for (const PersonSample& p : rec.people_path) by_person[p.id].push_back(&p);
+  const std::string person_colour = "#7b3294";
+  for (const auto& [id, path] : by_person) {
+    double next_mark = std::ceil(path.front()->t / kTimeMark) * kTimeMark;
+    double marked_x = 1e30, marked_y = 1e30;
+    for (size_t i = 0; i < path.size(); ++i) {
+      const PersonSample& a = *path[i];
+      if (i + 1 < path.size()) {
+        const PersonSample& b = *path[i + 1];
+        m.svg.line(m.frame.px(a.x), m.frame.py(a.y), m.frame.px(b.x), m.frame.py(b.y),
+                   "stroke=\"" + person_colour + "\" stroke-width=\"2\" stroke-opacity=\"" +
+                       opacity(a.t) + "\"");
+      }
+      if (a.t + 1e-6 >= next_mark) {
+        if (std::hypot(a.x - marked_x, a.y - marked_y) > kMarkSpacing) {
+          mark(m.frame.px(a.x), m.frame.py(a.y), next_mark, person_colour);
+          marked_x = a.x;
+          marked_y = a.y;
+        }
+        next_mark += kTimeMark;
+      }
+    }
+  }
+  // The chair, the same way.
+  double next_mark = 0;
+  for (size_t i = 0; i < rec.steps.size(); ++i) {
+    const StepRecord& a = rec.steps[i];
+    if (i + 1 < rec.steps.size()) {
+      const StepRecord& b = rec.steps[i + 1];
+      m.svg.line(m.frame.px(a.x), m.frame.py(a.y), m.frame.px(b.x), m.frame.py(b.y),
+                 "stroke=\"" + colour + "\" stroke-width=\"2.5\" stroke-opacity=\"" +
+                     opacity(a.t) + "\"");
+    }
+    if (a.t + 1e-6 >= next_mark) {
+      mark(m.frame.px(a.x), m.frame.py(a.y), next_mark, colour);
+      next_mark += kTimeMark;
+    }
+  }
+  if (rec.outcome == Outcome::kCollision)
+    m.svg.cross(m.frame.px(rec.collision_x), m.frame.py(rec.collision_y), 5,
+                R"(stroke="#d62728" stroke-width="2.5")");
+  std::string label = "run " + std::to_string(run) + ", " + name + ": " + outcome_name(rec.outcome) +
+                      (rec.person_collision ? " (chair-caused, a person)" : "") + ", " +
+                      std::to_string(rec.person_caused) + " person-caused contact" +
+                      (rec.person_caused == 1 ? "" : "s");
+  m.svg.line(8, 14, 28, 14, "stroke=\"" + colour + "\" stroke-width=\"3\"");
+  m.svg.text(33, 18, label, "");
+  const double x = 45 + 7.0 * label.size();
+  m.svg.line(x, 14, x + 20, 14, "stroke=\"" + person_colour + "\" stroke-width=\"3\"");
+  m.svg.text(x + 25, 18, "people (a dot every " + svg_num(kTimeMark, 0) + " s)", "");
   return m.svg.str();
 }
 

@@ -1,6 +1,7 @@
 #include "cdds/eval/report.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -30,8 +31,31 @@ struct MetricRow {
   std::function<std::string(const Summary&)> value;
 };
 
-std::vector<MetricRow> metric_rows() {
+const char* kClearRow = "... with no obstacle within 1.5 m";
+
+// The rows of a scenario with people, after the others (docs/evaluation.md, "People").
+std::vector<MetricRow> people_rows() {
   return {
+      {"Chair-caused collisions with people [runs]",
+       [](const Summary& s) {
+         return std::to_string(s.chair_caused) + "/" + std::to_string(s.runs);
+       }},
+      {"Person-caused contacts [all runs]",
+       [](const Summary& s) { return std::to_string(s.person_caused); }},
+      {"Least distance to a person [m]",
+       [](const Summary& s) { return fixed(s.min_person_distance, 2); }},
+      {"Time with a person within 0.45 m / 1.2 m [%]",
+       [](const Summary& s) {
+         return fixed(100 * s.intimate_share, 1) + " / " + fixed(100 * s.personal_share, 1);
+       }},
+      {"Time frozen while the user pushes [s]",
+       [](const Summary& s) { return fixed(s.time_frozen, 1); }},
+      {"People's walking lost [m]", [](const Summary& s) { return fixed(s.walking_lost, 2); }},
+  };
+}
+
+std::vector<MetricRow> metric_rows(bool people) {
+  std::vector<MetricRow> rows = {
       {"Average forward speed [m/s]", [](const Summary& s) { return fixed(s.avg_speed, 2); }},
       {"Jerkiness [rad/s^2]",
        [](const Summary& s) {
@@ -46,11 +70,20 @@ std::vector<MetricRow> metric_rows() {
       {"Time to goal [s]", [](const Summary& s) { return fixed(s.time_to_goal, 1); }},
       {"Intent deviation \\|V\\| [m/s] / \\|Ω\\| [rad/s]",
        [](const Summary& s) { return fixed(s.dev_v, 3) + " / " + fixed(s.dev_omega, 3); }},
-      {"... with no obstacle within 1.5 m",
+      {kClearRow,
        [](const Summary& s) {
          return fixed(s.dev_v_clear, 3) + " / " + fixed(s.dev_omega_clear, 3);
        }},
   };
+  if (people)
+    for (MetricRow& r : people_rows()) rows.push_back(std::move(r));
+  return rows;
+}
+
+bool any_people(const std::vector<Scenario>& scenarios) {
+  for (const Scenario& s : scenarios)
+    if (s.world->people.any()) return true;
+  return false;
 }
 
 const Summary* find(const std::vector<Summary>& all, size_t scenario, size_t controller) {
@@ -64,8 +97,8 @@ std::string html_table(const std::vector<Scenario>& scenarios, const EvalOptions
   std::string h = "<table>\n<tr><th>Test</th><th>Metric</th>";
   for (const std::string& c : options.controllers) h += "<th>" + xml_escape(c) + "</th>";
   h += "</tr>\n";
-  const auto rows = metric_rows();
   for (size_t s = 0; s < scenarios.size(); ++s) {
+    const auto rows = metric_rows(scenarios[s].world->people.any());
     for (size_t r = 0; r < rows.size(); ++r) {
       h += "<tr>";
       if (r == 0)
@@ -73,7 +106,7 @@ std::string html_table(const std::vector<Scenario>& scenarios, const EvalOptions
              xml_escape(scenarios[s].name) + "</td>";
       std::string label = rows[r].label;
       for (size_t p; (p = label.find("\\|")) != std::string::npos;) label.replace(p, 2, "|");
-      if (r + 1 == rows.size())
+      if (rows[r].label == kClearRow)
         label = "... with no obstacle within " + svg_num(options.clear_distance) + " m";
       h += "<td>" + xml_escape(label) + "</td>";
       for (size_t c = 0; c < options.controllers.size(); ++c) {
@@ -88,14 +121,20 @@ std::string html_table(const std::vector<Scenario>& scenarios, const EvalOptions
 
 void write_results_csv(const std::string& path, const std::vector<Scenario>& scenarios,
                        const EvalOptions& options, const std::vector<JobResult>& results) {
-  io::CsvWriter csv(path, {"controller", "scenario", "door_width", "sweep", "run", "seed",
-                           "outcome", "success", "collisions", "end_time", "time_to_goal",
-                           "avg_speed", "jerkiness_mean", "jerkiness_std", "dev_v", "dev_omega",
-                           "dev_v_clear", "dev_omega_clear", "clear_steps", "path_length"});
+  std::vector<std::string> columns = {
+      "controller", "scenario", "door_width", "sweep", "run", "seed", "outcome", "success",
+      "collisions", "end_time", "time_to_goal", "avg_speed", "jerkiness_mean", "jerkiness_std",
+      "dev_v", "dev_omega", "dev_v_clear", "dev_omega_clear", "clear_steps", "path_length"};
+  const bool people = any_people(scenarios);  // the people's columns only where there are some
+  if (people)
+    for (const char* c : {"chair_caused", "person_caused", "min_person_distance",
+                          "intimate_share", "personal_share", "time_frozen", "walking_lost"})
+      columns.push_back(c);
+  io::CsvWriter csv(path, columns);
   for (const JobResult& r : results) {
     const Scenario& sc = scenarios[r.job.scenario];
     const RunMetrics& m = r.metrics;
-    csv.row({options.controllers[r.job.controller], sc.name,
+    std::vector<std::string> row = {options.controllers[r.job.controller], sc.name,
              sc.world->doors.empty() ? "" : io::fmt_number(r.job.door_width),
              r.job.sweep ? "1" : "0", std::to_string(r.job.run),
              std::to_string(run_seed(options.seed, sc.name, r.job.run)),
@@ -105,7 +144,17 @@ void write_results_csv(const std::string& path, const std::vector<Scenario>& sce
              io::fmt_number(m.jerkiness.mean), io::fmt_number(m.jerkiness.std),
              io::fmt_number(m.dev_v), io::fmt_number(m.dev_omega), io::fmt_number(m.dev_v_clear),
              io::fmt_number(m.dev_omega_clear), std::to_string(m.clear_steps),
-             io::fmt_number(m.path_length)});
+             io::fmt_number(m.path_length)};
+    if (people) {
+      const bool here = sc.world->people.any();
+      auto value = [&](double v) { return here ? io::fmt_number(v) : std::string(); };
+      row.insert(row.end(), {here ? std::to_string(m.chair_caused) : "",
+                             here ? std::to_string(m.person_caused) : "",
+                             value(m.min_person_distance), value(m.intimate_share),
+                             value(m.personal_share), value(m.time_frozen),
+                             value(m.walking_lost)});
+    }
+    csv.row(row);
   }
 }
 
@@ -167,11 +216,11 @@ std::string table_markdown(const std::vector<Scenario>& scenarios, const EvalOpt
     rule += "---|";
   }
   md += "\n" + rule + "\n";
-  const auto rows = metric_rows();
   for (size_t s = 0; s < scenarios.size(); ++s) {
+    const auto rows = metric_rows(scenarios[s].world->people.any());
     for (size_t r = 0; r < rows.size(); ++r) {
       std::string label = rows[r].label;
-      if (r + 1 == rows.size())
+      if (rows[r].label == kClearRow)
         label = "... with no obstacle within " + svg_num(options.clear_distance) + " m";
       md += "| " + (r == 0 ? scenarios[s].name : std::string()) + " | " + label + " |";
       for (size_t c = 0; c < options.controllers.size(); ++c) {
@@ -247,12 +296,28 @@ std::vector<std::string> write_outputs(const std::string& dir,
       links += std::string(links.empty() ? "" : ", ") + "<a href=\"trajectories/" +
                xml_escape(name) + "\">run " + std::to_string(k) + "</a>";
     }
+    for (const int k : people_pictured_runs(scenarios, s, options, results))
+      for (size_t c = 0; c < options.controllers.size(); ++c) {
+        std::string controller = options.controllers[c];
+        for (char& ch : controller)
+          if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '-') ch = '_';
+        const std::string name =
+            scenarios[s].name + ".run" + std::to_string(k) + "." + controller + ".svg";
+        io::write_text_atomic(path("trajectories/" + name),
+                              people_run_svg(scenarios, s, k, c, options, results));
+        links += std::string(links.empty() ? "" : ", ") + "<a href=\"trajectories/" +
+                 xml_escape(name) + "\">run " + std::to_string(k) + " " +
+                 xml_escape(options.controllers[c]) + "</a>";
+      }
     html += "<figure><figcaption>" + xml_escape(scenarios[s].name) + " (" +
             xml_escape(scenarios[s].file) + ")" +
             (scenarios[s].world->random_boxes.enabled()
                  ? ". Boxes are drawn anew in every run, shaded by how many runs had one there"
                  : "") +
-            (links.empty() ? "" : ". Runs with a collision, each with its boxes: " + links) +
+            (links.empty() ? ""
+             : scenarios[s].world->people.any()
+                 ? ". The people of run 0 and of the runs with a collision, per controller: " + links
+                 : ". Runs with a collision, each with its boxes: " + links) +
             "</figcaption>" + svg + "</figure>\n";
   }
   html += "</body></html>\n";

@@ -49,6 +49,7 @@ RunRecord run_episode(sim::Simulation& sim, control::Controller& controller, Dri
   RunRecord rec;
   rec.dt = sim.chair().control_period;
   rec.random_boxes = sim.random_boxes();
+  rec.people = sim.world().people.any();
   const control::LidarGeometry geometry = geometry_of(sim.lidar());
   const sim::GoalSpec& goal = sim.world().goal;
   const long max_steps = static_cast<long>(std::ceil(time_limit / rec.dt - 1e-9));
@@ -65,6 +66,14 @@ RunRecord run_episode(sim::Simulation& sim, control::Controller& controller, Dri
     s.v = sim.v();
     s.omega = sim.omega();
     s.nearest = sim.nearest_obstacle_distance();
+    if (rec.people) {
+      s.nearest_person = sim.nearest_person_distance();
+      for (const sim::PersonState& p : sim.crowd().people())
+        if (p.active)
+          rec.people_path.push_back({static_cast<float>(s.t), p.id,
+                                     static_cast<float>(p.position.x),
+                                     static_cast<float>(p.position.y)});
+    }
     const UserCommand user = driver.command({pose.x, pose.y, pose.theta}, rec.dt);
     s.v_user = user.v;
     s.omega_user = user.omega;
@@ -92,6 +101,7 @@ RunRecord run_episode(sim::Simulation& sim, control::Controller& controller, Dri
     const sim::Pose after = sim.pose();
     if (sim.collided()) {
       rec.outcome = Outcome::kCollision;
+      rec.person_collision = sim.hit_person();
       rec.collision_x = after.x;
       rec.collision_y = after.y;
       break;
@@ -102,6 +112,10 @@ RunRecord run_episode(sim::Simulation& sim, control::Controller& controller, Dri
     }
   }
   rec.end_time = sim.time();
+  if (rec.people) {
+    rec.person_caused = sim.crowd().person_caused_contacts();
+    rec.walking_lost = sim.crowd().walking_lost();
+  }
   return rec;
 }
 
@@ -184,6 +198,8 @@ std::vector<JobResult> run_evaluation(const std::vector<Scenario>& scenarios,
       if (job.sweep) {
         r.record.steps.clear();
         r.record.steps.shrink_to_fit();
+        r.record.people_path.clear();
+        r.record.people_path.shrink_to_fit();
       }
     } catch (...) {
 #pragma omp critical(cdds_eval_failure)

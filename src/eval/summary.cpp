@@ -24,8 +24,9 @@ struct FiniteMean {
 std::vector<Summary> summarise(const std::vector<JobResult>& results, size_t scenarios,
                                size_t controllers) {
   struct Acc {
-    int runs = 0, collisions = 0, successes = 0;
+    int runs = 0, collisions = 0, successes = 0, chair_caused = 0, person_caused = 0;
     FiniteMean speed, ttg, dv, dw, dv_clear, dw_clear;
+    FiniteMean min_person, intimate, personal, frozen, lost;
     std::vector<MeanStd> jerk;
   };
   std::vector<Acc> acc(scenarios * controllers);
@@ -43,6 +44,13 @@ std::vector<Summary> summarise(const std::vector<JobResult>& results, size_t sce
     a.dv_clear.add(m.dev_v_clear);
     a.dw_clear.add(m.dev_omega_clear);
     a.jerk.push_back(m.jerkiness);
+    a.chair_caused += m.chair_caused;
+    a.person_caused += m.person_caused;
+    a.min_person.add(m.min_person_distance);
+    a.intimate.add(m.intimate_share);
+    a.personal.add(m.personal_share);
+    a.frozen.add(m.time_frozen);
+    a.lost.add(m.walking_lost);
   }
   std::vector<Summary> out;
   for (size_t s = 0; s < scenarios; ++s)
@@ -62,6 +70,13 @@ std::vector<Summary> summarise(const std::vector<JobResult>& results, size_t sce
       m.dev_omega = a.dw.value();
       m.dev_v_clear = a.dv_clear.value();
       m.dev_omega_clear = a.dw_clear.value();
+      m.chair_caused = a.chair_caused;
+      m.person_caused = a.person_caused;
+      m.min_person_distance = a.min_person.value();
+      m.intimate_share = a.intimate.value();
+      m.personal_share = a.personal.value();
+      m.time_frozen = a.frozen.value();
+      m.walking_lost = a.lost.value();
       out.push_back(m);
     }
   return out;

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -38,7 +39,16 @@ struct StepRecord {
   double wheel_left = 0;   // left wheel command (rad/s)
   double wheel_right = 0;  // right wheel command (rad/s)
   double nearest = 0;      // distance from the footprint to the nearest obstacle (m)
+  double nearest_person = std::numeric_limits<double>::infinity();  // ... to a person (m)
   bool guarded = false;    // the controller's footprint guard changed its command
+};
+
+// Where a person was at the start of a control period (for the trajectory pictures).
+struct PersonSample {
+  float t = 0;     // s
+  int id = 0;      // the person (cdds/sim/crowd.hpp, PersonState::id)
+  float x = 0;     // m
+  float y = 0;     // m
 };
 
 enum class Outcome {
@@ -58,6 +68,12 @@ struct RunRecord {
   double collision_x = 0;     // where the chair was when it collided (m); valid for kCollision
   double collision_y = 0;
   std::vector<sim::Rect> random_boxes;  // the run's random boxes, as placed at its reset (m)
+  // With people in the world:
+  bool people = false;            // the world has people
+  bool person_collision = false;  // the collision was chair-caused, with a person
+  int person_caused = 0;          // contacts people caused (they walked into the chair)
+  double walking_lost = 0;        // m, the people's walking lost (sim::Crowd::walking_lost)
+  std::vector<PersonSample> people_path;  // every person at every step
 };
 
 struct MeanStd {
@@ -79,7 +95,27 @@ struct RunMetrics {
   double dev_omega_clear = 0;  // (rad/s); NaN if none
   size_t clear_steps = 0;    // number of such steps
   size_t guarded_steps = 0;  // steps whose command the footprint guard changed
+  // Among people (docs/evaluation.md, "People"); meaningful when the run's world has people.
+  int chair_caused = 0;          // 0 or 1: the run ended at a chair-caused contact with a person
+  int person_caused = 0;         // contacts people caused
+  double min_person_distance = 0;  // m, least footprint-to-body distance over the run (inf: none)
+  double intimate_share = 0;     // share of steps with a person within intimate_distance
+  double personal_share = 0;     // share of steps with a person within personal_distance
+  double time_frozen = 0;        // s, at rest while the user asks to move (kFrozenSpeed)
+  double walking_lost = 0;       // m, the people's walking lost
 };
+
+// Proxemics (Hall's zones, as CrowdNav and the social navigation metrics use them): a person
+// within intimate_distance of the footprint is in the user's intimate space, within
+// personal_distance in their personal space.
+constexpr double kIntimateDistance = 0.45;  // m
+constexpr double kPersonalDistance = 1.2;   // m
+// The chair counts as frozen at speeds below kFrozenSpeed and kFrozenTurn while the user's
+// forward command is above kPushingSpeed or their rotational one above kPushingTurn.
+constexpr double kFrozenSpeed = 0.05;  // m/s
+constexpr double kFrozenTurn = 0.1;    // rad/s
+constexpr double kPushingSpeed = 0.1;  // m/s
+constexpr double kPushingTurn = 0.2;   // rad/s
 
 // Mean and population std of |a_{i+1} - a_i| / (t_{i+1} - t_i) and |b_{i+1} - b_i| / (...)
 // together (2(N-1) values). The three vectors have the same length N; fewer than two steps give

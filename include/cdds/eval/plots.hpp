@@ -28,6 +28,20 @@ std::vector<int> pictured_runs(const std::vector<Scenario>& scenarios, size_t in
 std::string run_svg(const std::vector<Scenario>& scenarios, size_t index, int run,
                     const EvalOptions& options, const std::vector<JobResult>& results);
 
+// A world with people: the runs pictured with their people (people_run_svg), run 0 and then the
+// runs in which some controller collided, at most kMaxRunPictures in all. Empty without people.
+std::vector<int> people_pictured_runs(const std::vector<Scenario>& scenarios, size_t index,
+                                      const EvalOptions& options,
+                                      const std::vector<JobResult>& results);
+
+// Nominal run `run` of scenario `index` with controller `controller`: the chair's path and every
+// person's, darker as time goes on, with a dot and its time (s) every kTimeMark seconds on each,
+// so that a reader sees who was where when; contacts people caused are marked by a ring.
+constexpr double kTimeMark = 2.0;  // s
+std::string people_run_svg(const std::vector<Scenario>& scenarios, size_t index, int run,
+                           size_t controller, const EvalOptions& options,
+                           const std::vector<JobResult>& results);
+
 // One panel per swept scenario: success rate (%) against door width (m), a line per controller.
 // Empty if `points` is empty.
 std::string doors_svg(const std::vector<Scenario>& scenarios, const EvalOptions& options,

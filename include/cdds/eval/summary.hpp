@@ -23,6 +23,14 @@ struct Summary {
   double dev_omega = 0;       // mean over runs of mean |Omega_ref - Omega_user| (rad/s)
   double dev_v_clear = 0;     // the same over steps with no obstacle near (m/s); NaN if none
   double dev_omega_clear = 0;  // (rad/s); NaN if none
+  // Among people (RunMetrics):
+  int chair_caused = 0;         // runs that ended at a chair-caused contact with a person
+  int person_caused = 0;        // contacts people caused, over all runs
+  double min_person_distance = 0;  // m, mean over runs of each run's least distance; NaN: none
+  double intimate_share = 0;    // mean over runs
+  double personal_share = 0;    // mean over runs
+  double time_frozen = 0;       // s, mean over runs
+  double walking_lost = 0;      // m, mean over runs
 };
 
 struct DoorPoint {
