@@ -115,8 +115,10 @@ if(CDDS_ROS)
   find_library(CDDS_TF2_LIBRARY tf2)
   find_path(CDDS_ROS_MSGS_INCLUDE sensor_msgs/LaserScan.h)
   find_path(CDDS_TF2_ROS_INCLUDE tf2_ros/transform_listener.h)
+  find_path(CDDS_VIS_MSGS_INCLUDE visualization_msgs/MarkerArray.h)
   if(roscpp_FOUND AND rosbag_FOUND AND diagnostic_updater_FOUND AND CDDS_TF2_ROS_LIBRARY
-     AND CDDS_TF2_LIBRARY AND CDDS_ROS_MSGS_INCLUDE AND CDDS_TF2_ROS_INCLUDE)
+     AND CDDS_TF2_LIBRARY AND CDDS_ROS_MSGS_INCLUDE AND CDDS_TF2_ROS_INCLUDE
+     AND CDDS_VIS_MSGS_INCLUDE)
     set(CDDS_WITH_ROS ON)
     message(STATUS "cdds: ROS nodes on (roscpp ${roscpp_VERSION})")
   else()

@@ -33,9 +33,9 @@ packages=(
   ros-core           # roscore/rosmaster, rostopic, rosbag, roslaunch command-line tools
   libroscpp-dev librosbag-dev libtf2-ros-dev libdiagnostic-updater-dev
   libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev libdiagnostic-msgs-dev
-  libros-rosgraph-msgs-dev
+  libros-rosgraph-msgs-dev libvisualization-msgs-dev  # (people's markers of cdds_sim_node)
   python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-diagnostic-msgs
-  python3-rosgraph-msgs  # message classes for rostopic and rosbag on these topics
+  python3-rosgraph-msgs python3-visualization-msgs  # message classes for rostopic and rosbag on these topics
   # The sweeps' real engines, for their tests (a private Slurm cluster, ssh logins on loopback)
   slurm-wlm munge openssh-server openssh-client
   python3-optuna     # Optuna: the TPE and random samplers and the median pruner of tools/sweep.sh

@@ -1,10 +1,14 @@
 // cdds bench env: wheelchair environment steps per second, one thread and all cores (one
 // environment per thread, OpenMP), random actions, episodes reset when they end (resets count
-// in the time). Prints the median of several runs.
+// in the time). Prints the median of several runs. `--people 0,5,10,20` repeats the single-thread
+// run with that many people added to the world (walking back and forth between free points drawn
+// from a fixed seed, yielding to the chair), each count's runs alternating with the others', and
+// prints each rate as a share of the rate without people.
 #include <omp.h>
 #include <time.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -27,7 +31,39 @@ struct BenchEnvOptions {
   int threads = 0;
   int repeats = 5;
   uint64_t seed = 1;
+  std::vector<int> people;  // --people: counts to compare (empty: the plain benchmark)
 };
+
+// A free point of the world, at least `margin` m from every obstacle (points around it tested).
+sim::Vec2 free_point(const sim::WorldSpec& w, Rng& rng, double margin) {
+  for (int attempt = 0; attempt < 10000; ++attempt) {
+    const sim::Vec2 p{rng.uniform(margin, w.width - margin), rng.uniform(margin, w.height - margin)};
+    bool ok = !w.point_in_obstacle(p);
+    for (int k = 0; ok && k < 8; ++k)
+      ok = !w.point_in_obstacle({p.x + margin * std::cos(k * M_PI / 4), p.y + margin * std::sin(k * M_PI / 4)});
+    if (ok) return p;
+  }
+  throw InputError("--people: no free place for a person in " + w.file);
+}
+
+// The config with `count` people added to each of its worlds.
+std::shared_ptr<const env::WheelchairEnvConfig> with_people(const env::WheelchairEnvConfig& base,
+                                                            int count) {
+  auto cfg = std::make_shared<env::WheelchairEnvConfig>(base);
+  Rng rng(0x9e09);
+  for (env::WorldChoice& choice : cfg->worlds) {
+    sim::WorldSpec w = *choice.spec;
+    for (int i = 0; i < count; ++i) {
+      sim::PersonSpec p;
+      p.name = "bench" + std::to_string(i);
+      p.route = {{free_point(w, rng, 0.4), 0}, {free_point(w, rng, 0.4), 0}};
+      p.mode = sim::RouteMode::kBack;
+      w.people.people.push_back(p);
+    }
+    choice.spec = std::make_shared<const sim::WorldSpec>(std::move(w));
+  }
+  return cfg;
+}
 
 std::string find_world(const std::string& path) {
   if (std::ifstream(path)) return path;
@@ -85,9 +121,34 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
 }
 
+// --people: single-thread rates with each count of people, the counts alternating run by run.
+void run_people(const std::shared_ptr<const env::WheelchairEnvConfig>& base,
+                const BenchEnvOptions& o) {
+  std::printf("world %s, %d beams, %d substeps, %ld steps per run, one thread, median of %d "
+              "runs, the counts alternating\n",
+              base->worlds[0].spec->name.c_str(), base->lidar->beams, base->chair->substeps,
+              o.steps, o.repeats);
+  std::vector<std::shared_ptr<const env::WheelchairEnvConfig>> cfgs;
+  for (const int n : o.people) cfgs.push_back(with_people(*base, n));
+  std::vector<std::vector<double>> rates(cfgs.size());
+  for (int k = 0; k < o.repeats; ++k)
+    for (size_t i = 0; i < cfgs.size(); ++i)
+      rates[i].push_back(run_once(cfgs[i], 1, o.steps, o.seed + k).wall_rate);
+  double without = 0;
+  for (size_t i = 0; i < cfgs.size(); ++i)
+    if (o.people[i] == 0) without = median(rates[i]);
+  for (size_t i = 0; i < cfgs.size(); ++i) {
+    const double m = median(rates[i]);
+    std::printf("people %d: %.0f steps/s (%.2f us/step)", o.people[i], m, 1e6 / m);
+    if (without > 0) std::printf(", %.2f of the rate without people", m / without);
+    std::printf("\n");
+  }
+}
+
 void run(const BenchEnvOptions& o) {
   auto cfg = std::make_shared<const env::WheelchairEnvConfig>(
       env::default_wheelchair_env(find_world(o.world), o.overrides));
+  if (!o.people.empty()) return run_people(cfg, o);
   const int all = o.threads > 0 ? o.threads : omp_get_num_procs();
   std::printf("world %s, %d beams, %d substeps, %ld steps per thread per run, median of %d runs\n",
               cfg->worlds[0].spec->name.c_str(), cfg->lidar->beams, cfg->chair->substeps, o.steps,
@@ -125,6 +186,8 @@ void register_bench_env(CLI::App& bench) {
   c->add_option("--repeats", o->repeats, "Runs per configuration (median reported)")
       ->capture_default_str()->check(CLI::PositiveNumber);
   c->add_option("--seed", o->seed, "Base seed")->capture_default_str();
+  c->add_option("--people", o->people, "People counts to compare, e.g. 0,5,10,20")
+      ->delimiter(',')->check(CLI::Range(0, 1000));
   c->callback([o] { run(*o); });
 }
 

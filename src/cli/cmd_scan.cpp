@@ -2,7 +2,13 @@
 // and prints the beam ranges and the observation's LiDAR bins as CSV:
 //   kind,index,angle_rad,range_m,normalised
 // with one `beam` row per beam (chair-frame angle, range in m, range / range_max) and one `bin`
-// row per sector (angle of the sector's centre, min range in m, the observation value).
+// row per sector (angle of the sector's centre, min range in m, the observation value). In a world
+// with people, `--time T` lets them walk T s (the chair standing at the pose) before the scan,
+// and a `person` row per person in the world then follows:
+//   person,id,x_m,y_m,distance_m
+// (their body centre and its distance from the chair's footprint).
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -13,6 +19,7 @@
 #include "cdds/env/observation.hpp"
 #include "cdds/env/wheelchair_env.hpp"
 #include "cdds/sim/simulation.hpp"
+#include "cdds/sim/social_force.hpp"
 #include "commands.hpp"
 
 namespace cdds::cli {
@@ -26,6 +33,7 @@ struct ScanOptions {
   uint64_t seed = 0;
   bool noise = false;
   int bins = env::kLidarBins;
+  double time = 0;  // s the people walk before the scan
 };
 
 void run(const ScanOptions& o) {
@@ -39,6 +47,9 @@ void run(const ScanOptions& o) {
   s.reset(o.seed, pose);
   if (s.collided())
     std::fprintf(stderr, "cdds scan: warning: the chair's footprint overlaps an obstacle\n");
+  // The people walk with the chair held at the pose (Simulation::step at zero speed).
+  const long steps = static_cast<long>(std::llround(o.time / cfg.chair->control_period));
+  for (long k = 0; k < steps; ++k) s.step(0, 0);
   const auto& r = s.scan();
   const float rmax = static_cast<float>(lidar.range_max);
   std::printf("kind,index,angle_rad,range_m,normalised\n");
@@ -51,6 +62,15 @@ void run(const ScanOptions& o) {
     const double centre = -lidar.fov / 2 + (g + 0.5) * lidar.fov / o.bins;
     std::printf("bin,%d,%.6f,%.6f,%.6f\n", g, centre, bins[g] * rmax, bins[g]);
   }
+  const sim::Pose now = s.pose();
+  const sim::Rect footprint{{now.x, now.y}, s.chair().length / 2, s.chair().width / 2, now.theta};
+  for (const sim::PersonState& p : s.crowd().people()) {
+    if (!p.active) continue;
+    bool inside = false;
+    const sim::Vec2 q = sim::nearest_point(footprint, p.position, &inside);
+    const double d = inside ? 0.0 : std::max(0.0, sim::norm(p.position - q) - p.radius);
+    std::printf("person,%d,%.6f,%.6f,%.6f\n", p.id, p.position.x, p.position.y, d);
+  }
 }
 
 }  // namespace
@@ -62,6 +82,8 @@ void register_scan(CLI::App& app) {
   c->add_option("--pose", o->pose, "Chair pose X Y THETA (m, m, rad)")->required()->expected(3);
   c->add_option("--set", o->overrides, "World override key.path=value (repeatable)");
   c->add_option("--seed", o->seed, "Seed of the random boxes")->capture_default_str();
+  c->add_option("--time", o->time, "Seconds the people walk before the scan (chair at the pose)")
+      ->capture_default_str()->check(CLI::Range(0.0, 3600.0));
   c->add_flag("--noise", o->noise, "Add the LiDAR's range noise (off by default)");
   c->add_option("--bins", o->bins, "LiDAR sectors")->capture_default_str()
       ->check(CLI::PositiveNumber);

@@ -131,7 +131,44 @@ void arrow(SDL_Renderer* r, const View& view, double x, double y, double heading
 
 constexpr SDL_Color kChair{31, 119, 180, 255}, kBeam{255, 140, 0, 255}, kWall{90, 90, 90, 255},
     kGoal{200, 240, 200, 255}, kGuard{148, 0, 211, 255}, kUser{44, 160, 44, 255},
-    kSent{200, 30, 30, 255};
+    kSent{200, 30, 30, 255}, kPerson{123, 50, 148, 255}, kPersonBlind{190, 110, 40, 255};
+
+// A disc as a fan of triangles.
+void fill_disc(SDL_Renderer* r, const View& view, double x, double y, double radius, SDL_Color c) {
+  std::vector<SDL_FPoint> p;
+  for (int k = 0; k < 16; ++k)
+    p.push_back(view.px(x + radius * std::cos(k * M_PI / 8), y + radius * std::sin(k * M_PI / 8)));
+  fill_polygon(r, p, c);
+}
+
+// Each person: their body (purple if they yield to the chair, brown if they ignore it; paler
+// when the LiDAR sees their legs only), an arrow along their velocity, and what the LiDAR sees of
+// them outlined in black.
+void draw_people(SDL_Renderer* r, const View& view, const sim::Crowd& crowd) {
+  for (const sim::PersonState& p : crowd.people()) {
+    if (!p.active) continue;
+    SDL_Color c = p.reacts == sim::Reaction::kYield ? kPerson : kPersonBlind;
+    const SDL_Color body = p.body == sim::BodyModel::kLegs
+                               ? SDL_Color{static_cast<Uint8>((c.r + 510) / 3),
+                                           static_cast<Uint8>((c.g + 510) / 3),
+                                           static_cast<Uint8>((c.b + 510) / 3), 255}
+                               : c;
+    fill_disc(r, view, p.position.x, p.position.y, p.radius, body);
+    arrow(r, view, p.position.x, p.position.y, p.heading,
+          0.5 * std::hypot(p.velocity.x, p.velocity.y), 0, c);
+  }
+  std::vector<sim::Circle> seen;
+  crowd.visible_circles(seen);
+  SDL_SetRenderDrawColor(r, 0, 0, 0, 255);
+  for (const sim::Circle& l : seen)
+    for (int k = 0; k < 16; ++k) {
+      const SDL_FPoint a = view.px(l.center.x + l.radius * std::cos(k * M_PI / 8),
+                                   l.center.y + l.radius * std::sin(k * M_PI / 8));
+      const SDL_FPoint b = view.px(l.center.x + l.radius * std::cos((k + 1) * M_PI / 8),
+                                   l.center.y + l.radius * std::sin((k + 1) * M_PI / 8));
+      SDL_RenderDrawLineF(r, a.x, a.y, b.x, b.y);
+    }
+}
 
 void draw(SDL_Renderer* r, const View& view, const DriveSession& s) {
   SDL_SetRenderDrawColor(r, 255, 255, 255, 255);
@@ -165,6 +202,7 @@ void draw(SDL_Renderer* r, const View& view, const DriveSession& s) {
     const SDL_FRect dot{p.x - 1.5f, p.y - 1.5f, 3, 3};
     SDL_RenderFillRectF(r, &dot);
   }
+  draw_people(r, view, s.sim().crowd());
   std::vector<SDL_FPoint> fp;
   for (const sim::Vec2& q : s.sim().footprint()) fp.push_back(view.px(q.x, q.y));
   fill_polygon(r, fp, kChair);

@@ -68,6 +68,29 @@ assert counts.get(chair, 0) > 200, f"chair pixels: {counts.get(chair, 0)}"
 assert counts.get(beam, 0) > 200, f"beam pixels: {counts.get(beam, 0)}"
 print(f"screenshot {w}x{h}: chair {counts[chair]} and beam {counts[beam]} pixels (every second column)")
 EOF2
+# Among people (worlds/people): the screenshot shows them, purple for those who yield.
+printf '0.0 key up down\n2 quit\n' > "$work/people.txt"
+"$cdds" drive --world worlds/people/lobby_yield.yaml --script "$work/people.txt" \
+  --out "$work/people" --screenshot "$work/people.png" --speed 8 > /dev/null ||
+  fail "cdds drive among people failed"
+/usr/bin/python3 - "$work/people.png" << 'EOF2'
+import struct, sys, zlib
+data = open(sys.argv[1], "rb").read()
+pos, idat, w, h = 8, b"", 0, 0
+while pos < len(data):
+    n, kind = struct.unpack(">I4s", data[pos:pos + 8])
+    body = data[pos + 8:pos + 8 + n]
+    if kind == b"IHDR":
+        w, h = struct.unpack(">II", body[:8])
+    if kind == b"IDAT":
+        idat += body
+    pos += 12 + n
+raw = zlib.decompress(idat)
+person = bytes((123, 50, 148))
+count = sum(raw[y * (3 * w + 1) + 1:(y + 1) * (3 * w + 1)].count(person) for y in range(h))
+assert count > 2000, f"person pixels: {count}"
+print(f"people screenshot: {count} person pixels")
+EOF2
 # Bad script lines are errors naming the line.
 printf '0 key jump down\n' > "$work/bad.txt"
 if "$cdds" drive --world worlds/eval/door_open.yaml --script "$work/bad.txt" --out "$work/x" \

@@ -13,7 +13,9 @@
 #include <memory>
 #include <sstream>
 
+#include <geometry_msgs/PoseArray.h>
 #include <nav_msgs/Odometry.h>
+#include <visualization_msgs/MarkerArray.h>
 #include <sensor_msgs/Joy.h>
 
 #include "cdds/deploy/policy.hpp"
@@ -175,6 +177,56 @@ TEST(Rosbag, NodeCommandsEqualTheInProcessPolicyBitForBit) {
     EXPECT_EQ(out.angular.z, c.omega_ref) << "step " << k;
   }
   RecordProperty("guarded_steps", guarded);
+}
+
+TEST(SimNode, PublishesThePeoplesPosesAndMarkers) {
+  // The lobby: 2 standing people and the flows' 10 initial ones, each a pose in the odometry
+  // frame and two markers (body, velocity) after a DELETEALL; the people walk.
+  ::ros::NodeHandle nh;
+  std::mutex mutex;
+  std::vector<geometry_msgs::PoseArray> poses;
+  std::vector<size_t> markers;
+  int deletes = 0;
+  ::ros::Subscriber ps = nh.subscribe<geometry_msgs::PoseArray>(
+      "people", 100, [&](const geometry_msgs::PoseArray::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        poses.push_back(*m);
+      });
+  ::ros::Subscriber ms = nh.subscribe<visualization_msgs::MarkerArray>(
+      "people_markers", 100, [&](const visualization_msgs::MarkerArray::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        markers.push_back(m->markers.size());
+        if (!m->markers.empty() && m->markers[0].action == visualization_msgs::Marker::DELETEALL)
+          ++deletes;
+      });
+  ::ros::AsyncSpinner spinner(1);
+  spinner.start();
+  Process sim({CDDS_SIM_NODE, "__name:=cdds_sim_people", "_world:=" + kSource +
+                   "/worlds/people/lobby_yield.yaml", "_user:=none", "_real_time_factor:=4"},
+              ros_env->path("sim_people.log"));
+  const ::ros::WallTime deadline = ::ros::WallTime::now() + ::ros::WallDuration(60);
+  for (;;) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (poses.size() >= 20 && markers.size() >= 20) break;
+    }
+    ASSERT_LT(::ros::WallTime::now(), deadline) << sim.output();
+    ::ros::WallDuration(0.05).sleep();
+  }
+  std::lock_guard<std::mutex> lock(mutex);
+  const geometry_msgs::PoseArray& first = poses.front();
+  EXPECT_EQ(first.header.frame_id, "odom");
+  EXPECT_EQ(first.poses.size(), 12u);
+  for (const size_t n : markers) EXPECT_EQ(n % 2, 1u) << "a DELETEALL and two per person";
+  EXPECT_EQ(deletes, static_cast<int>(markers.size()));
+  EXPECT_EQ(markers.front(), 1 + 2 * first.poses.size());
+  // Someone walked: a pose moved between the first message and the last.
+  double moved = 0;
+  const geometry_msgs::PoseArray& last = poses.back();
+  for (size_t i = 0; i < std::min(first.poses.size(), last.poses.size()); ++i)
+    moved = std::max(moved, std::hypot(last.poses[i].position.x - first.poses[i].position.x,
+                                       last.poses[i].position.y - first.poses[i].position.y));
+  EXPECT_GT(moved, 0.1);
 }
 
 TEST(Rosbag, ReplayInRealTimeStopsWhenTheScanDies) {

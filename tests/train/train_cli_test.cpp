@@ -164,6 +164,22 @@ TEST(TrainCli, InterruptedAndResumedRunIsBitIdentical) {
   fs::remove_all(part);
 }
 
+// Training worlds may hold people (issue 34): a run among them is bit-identical across a resume.
+TEST(TrainCli, ARunAmongPeopleResumesBitIdentical) {
+  const fs::path full = test::fresh_dir("train_people_full"), part = test::fresh_dir("train_people_part");
+  const std::string world = " --set env.world=../worlds/people/lobby_ignore.yaml";
+  ASSERT_EQ(run_cdds("train --config configs/smoke.yaml" + world + " --out " + full.string()).exit_code, 0);
+  const auto stop = run_cdds("train --config configs/smoke.yaml" + world + " --stop-after 3 --out " +
+                             part.string());
+  ASSERT_EQ(stop.exit_code, 130) << stop.output;
+  const auto resume = run_cdds("train --resume " + part.string());
+  ASSERT_EQ(resume.exit_code, 0) << resume.output;
+  expect_same_actor(full / "actor.h5", part / "actor.h5");
+  EXPECT_EQ(metrics_without_timing(full / "metrics.csv"), metrics_without_timing(part / "metrics.csv"));
+  fs::remove_all(full);
+  fs::remove_all(part);
+}
+
 // The env steps of the snapshots in <run>/snapshots, from their names, in order.
 std::vector<long long> snapshot_steps(const fs::path& run) {
   std::vector<long long> steps;

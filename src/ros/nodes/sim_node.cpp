@@ -3,6 +3,7 @@
 // laser) and /clock, optionally the simulated user's command (the evaluation's driver along the
 // world's route) on joy or user_cmd_vel, then steps the chair with the last cmd_vel. It reports
 // collisions and the goal on `sim_event` and in a log line.
+#include <geometry_msgs/PoseArray.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/Odometry.h>
@@ -14,6 +15,7 @@
 #include <tf2/LinearMath/Quaternion.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <cmath>
 #include <cstdio>
@@ -125,6 +127,10 @@ class SimNode {
     odom_pub_ = nh.advertise<nav_msgs::Odometry>("odom", 1);
     clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 1);
     event_pub_ = nh.advertise<std_msgs::String>("sim_event", 10, true);
+    if (world_->people.any()) {  // the people's true poses, for programs and for RViz
+      people_pub_ = nh.advertise<geometry_msgs::PoseArray>("people", 1);
+      markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("people_markers", 1);
+    }
     if (s_.user == "joy") user_pub_ = nh.advertise<sensor_msgs::Joy>("joy", 1);
     if (s_.user == "twist") user_pub_ = nh.advertise<geometry_msgs::Twist>("user_cmd_vel", 1);
     cmd_sub_ = nh.subscribe("cmd_vel", 1, &SimNode::on_cmd, this,
@@ -226,6 +232,59 @@ class SimNode {
     static_tf_.sendTransform(t);
   }
 
+  // Every person in the world: a PoseArray (position, facing their heading) in the odometry frame
+  // (the simulator's world frame), and for RViz a cylinder per person (purple: yields to the
+  // chair, brown: ignores it) with an arrow along their velocity; a marker of a person who left
+  // is deleted (DELETEALL first, so the array is always the whole crowd).
+  void publish_people(const ::ros::Time& t) {
+    geometry_msgs::PoseArray poses;
+    poses.header.stamp = t;
+    poses.header.frame_id = s_.odom_frame;
+    visualization_msgs::MarkerArray markers;
+    visualization_msgs::Marker clear;
+    clear.header = poses.header;
+    clear.action = visualization_msgs::Marker::DELETEALL;
+    markers.markers.push_back(clear);
+    for (const sim::PersonState& p : sim_->crowd().people()) {
+      if (!p.active) continue;
+      tf2::Quaternion q;
+      q.setRPY(0, 0, p.heading);
+      geometry_msgs::Pose pose;
+      pose.position.x = p.position.x;
+      pose.position.y = p.position.y;
+      pose.orientation.x = q.x();
+      pose.orientation.y = q.y();
+      pose.orientation.z = q.z();
+      pose.orientation.w = q.w();
+      poses.poses.push_back(pose);
+      visualization_msgs::Marker body;
+      body.header = poses.header;
+      body.ns = "people";
+      body.id = p.id;
+      body.type = visualization_msgs::Marker::CYLINDER;
+      body.action = visualization_msgs::Marker::ADD;
+      body.pose = pose;
+      body.pose.position.z = 0.85;
+      body.scale.x = body.scale.y = 2 * p.radius;
+      body.scale.z = 1.7;
+      const bool yields = p.reacts == sim::Reaction::kYield;
+      body.color.r = yields ? 0.48f : 0.75f;
+      body.color.g = yields ? 0.2f : 0.43f;
+      body.color.b = yields ? 0.58f : 0.16f;
+      body.color.a = 0.8f;
+      markers.markers.push_back(body);
+      visualization_msgs::Marker arrow = body;
+      arrow.ns = "people_velocity";
+      arrow.type = visualization_msgs::Marker::ARROW;
+      arrow.pose.position.z = 1.0;
+      arrow.scale.x = std::max(0.05, std::hypot(p.velocity.x, p.velocity.y));
+      arrow.scale.y = arrow.scale.z = 0.08;
+      markers.markers.push_back(arrow);
+    }
+    people_pub_.publish(poses);
+    markers_pub_.publish(markers);
+  }
+
   void publish_sensors(const ::ros::Time& t) {
     const sim::Pose pose = sim_->pose();
     tf2::Quaternion q;
@@ -277,6 +336,7 @@ class SimNode {
       scan.ranges[i] = x >= l.range_max ? std::numeric_limits<float>::infinity() : x;
     }
     scan_pub_.publish(scan);
+    if (world_->people.any()) publish_people(t);
 
     if (!driver_) return;
     const eval::UserCommand u = driver_->command({pose.x, pose.y, pose.theta},
@@ -339,6 +399,7 @@ class SimNode {
   std::unique_ptr<eval::Driver> driver_;
   ::ros::Duration dt_;
   int64_t step_ = 0;
+  ::ros::Publisher people_pub_, markers_pub_;
   ::ros::Publisher scan_pub_, odom_pub_, clock_pub_, event_pub_, user_pub_;
   ::ros::Subscriber cmd_sub_;
   tf2_ros::TransformBroadcaster tf_;
