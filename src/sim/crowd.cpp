@@ -23,12 +23,14 @@ Vec2 point_in(Vec2 lo, Vec2 hi, Rng& rng) {
 
 // Pushes a disc (centre p, radius r) out of rectangle `rect` to touching; removes the velocity
 // component into it. Returns false if they did not overlap.
-bool push_out(const Rect& rect, double r, Vec2& p, Vec2& v) {
+bool push_out(const RectQuery& box, double r, Vec2& p, Vec2& v) {
+  if (box.box_distance(p) >= r) return false;
+  const Rect& rect = box.rect;
   bool inside = false;
-  const Vec2 q = nearest_point(rect, p, &inside);
+  const Vec2 q = box.nearest(p, &inside);
   Vec2 n;
   if (inside) {  // leave by the nearest side
-    const double c = std::cos(rect.angle), s = std::sin(rect.angle);
+    const double c = box.c, s = box.s;
     const double dx = p.x - rect.center.x, dy = p.y - rect.center.y;
     double u = c * dx + s * dy, w = -s * dx + c * dy;
     if (rect.half_w - std::abs(u) < rect.half_h - std::abs(w)) {
@@ -73,13 +75,20 @@ int Crowd::active_count() const {
 void Crowd::reset(uint64_t seed, const std::vector<Rect>& obstacles, const ChairMotion& chair) {
   const PeopleSpec& s = *spec_;
   rng_.seed_with(seed);
-  obstacles_ = obstacles;
+  obstacles_.clear();
+  for (const Rect& o : obstacles) obstacles_.emplace_back(o);
   slots_.assign(static_cast<size_t>(s.capacity()), PersonState{});
   drive_.assign(slots_.size(), Slot{});
   accel_.assign(slots_.size(), Vec2{});
+  near_.resize(slots_.size());
+  for (std::vector<int>& v : near_) {
+    v.clear();
+    v.reserve(obstacles.size());  // step() then allocates nothing
+  }
   routes_.assign(s.people.size(), Route{});
   person_caused_ = 0;
   walking_lost_ = 0;
+  next_forces_ = 0;
   for (size_t i = 0; i < s.people.size(); ++i) {
     const PersonSpec& ps = s.people[i];
     PersonState& p = slots_[i];
@@ -137,9 +146,10 @@ void Crowd::reset(uint64_t seed, const std::vector<Rect>& obstacles, const Chair
 }
 
 bool Crowd::place_free(Vec2 p, double radius, const ChairMotion& chair, size_t skip) const {
-  for (const Rect& o : obstacles_) {
+  for (const RectQuery& o : obstacles_) {
+    if (o.box_distance(p) >= radius + kSpawnGap) continue;
     bool inside = false;
-    if (norm(p - nearest_point(o, p, &inside)) < radius + kSpawnGap || inside) return false;
+    if (norm(p - o.nearest(p, &inside)) < radius + kSpawnGap || inside) return false;
   }
   for (size_t j = 0; j < slots_.size(); ++j)
     if (j != skip && slots_[j].active &&
@@ -165,6 +175,9 @@ void Crowd::start_flow_person(size_t i, int flow, Vec2 from, Vec2 to, double t) 
   p.in_contact = false;
   const Vec2 d = to - from;
   p.heading = std::atan2(d.y, d.x);
+  accel_[i] = {0, 0};  // until the next force period
+  near_[i].clear();
+  for (size_t k = 0; k < obstacles_.size(); ++k) near_[i].push_back(static_cast<int>(k));
   drive_[i].goal = to;
   drive_[i].wait_until = t;
   drive_[i].done = false;
@@ -234,59 +247,98 @@ void Crowd::arrive(size_t i, double t) {
   }
 }
 
+// Every person's acceleration from the others, the chair and the walls, from the state now (so
+// that the order of the people does not matter); held until the next force period.
+void Crowd::compute_forces(const ChairMotion& chair, const RectQuery& footprint) {
+  const SocialForceSpec& m = spec_->model;
+  const size_t n = slots_.size();
+  // Person on person: the force j exerts on i is minus the one i exerts on j (the interaction
+  // vector, its angle and range change sign together), so each pair is computed once.
+  for (size_t i = 0; i < n; ++i) accel_[i] = {0, 0};
+  for (size_t i = 0; i < n; ++i) {
+    const PersonState& p = slots_[i];
+    if (!p.active) continue;
+    for (size_t j = i + 1; j < n; ++j) {
+      const PersonState& q = slots_[j];
+      if (!q.active) continue;
+      const Vec2 f = interaction_force(m, p.position, p.velocity, q.position, q.velocity,
+                                       p.radius + q.radius);
+      accel_[i] = accel_[i] + f;
+      accel_[j] = accel_[j] - f;
+    }
+  }
+  for (size_t i = 0; i < n; ++i) {
+    const PersonState& p = slots_[i];
+    if (!p.active) continue;
+    const Vec2 target = p.walking ? target_of(i) : p.position;
+    Vec2 f{0, 0};
+    Vec2 e{0, 0};  // the way they want to go
+    if (p.walking && norm(target - p.position) > 1e-9)
+      e = (1 / norm(target - p.position)) * (target - p.position);
+    f = f + accel_[i];  // the people's, summed below before this loop
+    if (p.reacts == Reaction::kYield) {
+      const Vec2 q = footprint.nearest(p.position);
+      f = f + interaction_force(m, p.position, p.velocity, q, chair.velocity_at(q), p.radius);
+      const Vec2 away = obstacle_force(m, p.position, p.radius, q);
+      f = f + away + detour_force(m, away, e, p.position - chair.center);
+    }
+    // The walls and boxes near enough to matter until the next force period (a person moves
+    // at most max_speed_factor * 3 m/s * force_period in it): the sub-steps' contacts look no
+    // farther.
+    std::vector<int>& near = near_[i];
+    near.clear();
+    const double reach = p.radius + std::max(m.obstacle_range, 0.0) +
+                         m.max_speed_factor * 3.0 * m.force_period;
+    for (size_t k = 0; k < obstacles_.size(); ++k)
+      if (obstacles_[k].box_distance(p.position) < reach) near.push_back(static_cast<int>(k));
+    if (p.walking) {  // walls do not push a standing person about
+      for (const int k : near) {
+        const RectQuery& o = obstacles_[static_cast<size_t>(k)];
+        if (o.box_distance(p.position) - p.radius > m.obstacle_range) continue;
+        const Vec2 q = o.nearest(p.position);
+        if (norm(p.position - q) - p.radius > m.obstacle_range) continue;
+        const Vec2 away = obstacle_force(m, p.position, p.radius, q);
+        f = f + away + detour_force(m, away, e, p.position - o.rect.center);
+      }
+    }
+    accel_[i] = f;
+  }
+}
+
 bool Crowd::step(double t, double dt, const ChairMotion& chair) {
   if (slots_.empty()) return false;
   const SocialForceSpec& m = spec_->model;
   spawn_flows(t, dt, chair);
+  const RectQuery footprint(chair.footprint);
   const size_t n = slots_.size();
   for (size_t i = 0; i < n; ++i) {
     PersonState& p = slots_[i];
     if (p.active && !p.walking && !drive_[i].done && t >= drive_[i].wait_until) p.walking = true;
   }
-  // Forces, all from the state at t, so that the order of the people does not matter.
-  for (size_t i = 0; i < n; ++i) {
-    const PersonState& p = slots_[i];
-    if (!p.active) continue;
-    const Vec2 target = p.walking ? target_of(i) : p.position;
-    Vec2 f = desired_force(m, p.position, p.velocity, target, p.walking ? p.preferred_speed : 0.0);
-    Vec2 e{0, 0};  // the way they want to go
-    if (p.walking && norm(target - p.position) > 1e-9)
-      e = (1 / norm(target - p.position)) * (target - p.position);
-    for (size_t j = 0; j < n; ++j)
-      if (j != i && slots_[j].active)
-        f = f + interaction_force(m, p.position, p.velocity, slots_[j].position, slots_[j].velocity,
-                                  p.radius + slots_[j].radius);
-    if (p.reacts == Reaction::kYield) {
-      const Vec2 q = nearest_point(chair.footprint, p.position);
-      f = f + interaction_force(m, p.position, p.velocity, q, chair.velocity_at(q), p.radius);
-      const Vec2 away = obstacle_force(m, p.position, p.radius, q);
-      f = f + away + detour_force(m, away, e, p.position - chair.center);
-    }
-    if (p.walking) {  // walls do not push a standing person about
-      for (const Rect& o : obstacles_) {
-        const Vec2 q = nearest_point(o, p.position);
-        if (norm(p.position - q) - p.radius > m.obstacle_range) continue;
-        const Vec2 away = obstacle_force(m, p.position, p.radius, q);
-        f = f + away + detour_force(m, away, e, p.position - o.center);
-      }
-    }
-    accel_[i] = f;
+  if (t >= next_forces_ - 1e-9) {  // the forces of this force period
+    compute_forces(chair, footprint);
+    next_forces_ += m.force_period;
   }
   for (size_t i = 0; i < n; ++i) {
     PersonState& p = slots_[i];
     if (!p.active) continue;
-    p.velocity = p.velocity + dt * accel_[i];
+    // The desired force at every sub-step (it is the relaxation toward the walk), the others
+    // as computed for this force period.
+    const Vec2 desired = desired_force(m, p.position, p.velocity, p.walking ? target_of(i) : p.position,
+                                       p.walking ? p.preferred_speed : 0.0);
+    p.velocity = p.velocity + dt * (accel_[i] + desired);
     const double v = norm(p.velocity), v_max = m.max_speed_factor * p.preferred_speed;
     if (v > v_max) p.velocity = (v_max / v) * p.velocity;
     p.position = p.position + dt * p.velocity;
   }
-  const bool chair_caused = settle_contacts(chair);
+  const bool chair_caused = settle_contacts(chair, footprint);
   for (size_t i = 0; i < n; ++i) {
     PersonState& p = slots_[i];
     if (!p.active) continue;
     const double v = norm(p.velocity);
-    if (v > kTurnSpeed) p.heading = std::atan2(p.velocity.y, p.velocity.x);
-    p.gait_phase = std::fmod(p.gait_phase + 2 * M_PI * v * dt / m.stride, 2 * M_PI);
+    if (v > kTurnSpeed) p.heading = fast_atan2(p.velocity.y, p.velocity.x);
+    p.gait_phase += 2 * M_PI * v * dt / m.stride;
+    if (p.gait_phase >= 2 * M_PI) p.gait_phase -= 2 * M_PI;
     if (!p.walking) continue;
     const Vec2 to = target_of(i) - p.position;
     const double d = norm(to);
@@ -297,12 +349,13 @@ bool Crowd::step(double t, double dt, const ChairMotion& chair) {
   return chair_caused;
 }
 
-bool Crowd::settle_contacts(const ChairMotion& chair) {
+bool Crowd::settle_contacts(const ChairMotion& chair, const RectQuery& footprint) {
   const size_t n = slots_.size();
   for (size_t i = 0; i < n; ++i) {
     PersonState& p = slots_[i];
     if (!p.active) continue;
-    for (const Rect& o : obstacles_) push_out(o, p.radius, p.position, p.velocity);
+    for (const int k : near_[i])
+      push_out(obstacles_[static_cast<size_t>(k)], p.radius, p.position, p.velocity);
   }
   for (size_t i = 0; i < n; ++i) {  // people apart, half the overlap each
     if (!slots_[i].active) continue;
@@ -311,8 +364,9 @@ bool Crowd::settle_contacts(const ChairMotion& chair) {
       PersonState& a = slots_[i];
       PersonState& b = slots_[j];
       const Vec2 ab = b.position - a.position;
-      const double d = norm(ab), overlap = a.radius + b.radius - d;
-      if (overlap <= 0) continue;
+      const double reach = a.radius + b.radius;
+      if (dot(ab, ab) >= reach * reach) continue;
+      const double d = norm(ab), overlap = reach - d;
       const Vec2 u = d > 1e-12 ? (1 / d) * ab : Vec2{1, 0};
       a.position = a.position - (overlap / 2) * u;
       b.position = b.position + (overlap / 2) * u;
@@ -323,7 +377,7 @@ bool Crowd::settle_contacts(const ChairMotion& chair) {
     PersonState& p = slots_[i];
     if (!p.active) continue;
     bool inside = false;
-    const Vec2 q = nearest_point(chair.footprint, p.position, &inside);
+    const Vec2 q = footprint.nearest(p.position, &inside);
     const Vec2 away = p.position - q;
     const double d = norm(away);
     if (!inside && d > p.radius + 1e-9) {
@@ -338,7 +392,7 @@ bool Crowd::settle_contacts(const ChairMotion& chair) {
     p.in_contact = true;
     // Out of the footprint, and not moving into it faster than the chair moves away.
     Vec2 v_rel = p.velocity - vq;
-    push_out(chair.footprint, p.radius, p.position, v_rel);
+    push_out(footprint, p.radius, p.position, v_rel);
     p.velocity = v_rel + vq;
   }
   return chair_caused;

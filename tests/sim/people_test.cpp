@@ -9,6 +9,7 @@
 #include <string>
 
 #include "cdds/core/error.hpp"
+#include "cdds/core/rng.hpp"
 #include "cdds/sim/crowd.hpp"
 #include "cdds/sim/simulation.hpp"
 #include "cdds/sim/social_force.hpp"
@@ -404,4 +405,44 @@ TEST(PeopleSpec, EachBadKeyIsOneLineNamingFileLineAndKey) {
             "bad.yaml:5: social_force.relaxation_time: must be in [0.01, 10], got 0");
   EXPECT_EQ(error_of(head + "social_force: {tau: 0.5}\n"),
             "bad.yaml:5: social_force.tau: unknown key");
+}
+
+TEST(SocialForce, TheInteractionIsTheModelsWithinTheAtan2sAccuracy) {
+  // The force by the formula with libm's atan2 and asin, against interaction_force.
+  SocialForceSpec m;
+  auto reference = [&](Vec2 p, Vec2 v, Vec2 o, Vec2 vo, double radii) {
+    const Vec2 diff = o - p;
+    const double d = norm(diff);
+    const Vec2 e = (1 / d) * diff;
+    const Vec2 D = m.lambda * (v - vo) + e;
+    const Vec2 t = (1 / norm(D)) * D;
+    double theta = std::atan2(t.x * e.y - t.y * e.x, dot(t, e));
+    const double sign = theta > 0 ? 1.0 : -1.0;
+    theta = sign * std::max(0.0, std::abs(theta) - std::asin(std::min(1.0, radii / d)));
+    const double b = m.gamma * norm(D), gap = std::max(0.0, d - radii);
+    const double slow = -std::exp(-gap / b - std::pow(m.n_prime * b * theta, 2));
+    const double turn = -sign * std::exp(-gap / b - std::pow(m.n * b * theta, 2));
+    return m.factor_social * (slow * t + turn * Vec2{-t.y, t.x});
+  };
+  cdds::Rng rng(3);
+  for (int k = 0; k < 2000; ++k) {
+    const Vec2 p{rng.uniform(-1, 1), rng.uniform(-1, 1)}, o{rng.uniform(-6, 6), rng.uniform(-6, 6)};
+    const Vec2 v{rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5)}, vo{rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5)};
+    const double radii = rng.uniform(0.0, 0.6);
+    if (norm(o - p) < 0.05) continue;
+    const Vec2 a = interaction_force(m, p, v, o, vo, radii), b = reference(p, v, o, vo, radii);
+    // Left out: beyond social_range, or below exp(-9) of the weight (then |b| < 2.1 * 1.2e-4).
+    ASSERT_LT(norm(a - b), 3e-3 * (1 + norm(b))) << k;
+  }
+}
+
+TEST(SocialForce, TheForceBetweenTwoPeopleIsOneForceAndItsOpposite) {
+  SocialForceSpec m;
+  cdds::Rng rng(5);
+  for (int k = 0; k < 500; ++k) {
+    const Vec2 p{rng.uniform(-3, 3), rng.uniform(-3, 3)}, q{rng.uniform(-3, 3), rng.uniform(-3, 3)};
+    const Vec2 v{rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5)}, w{rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5)};
+    const Vec2 a = interaction_force(m, p, v, q, w, 0.5), b = interaction_force(m, q, w, p, v, 0.5);
+    ASSERT_LT(norm(a + b), 1e-12 * (1 + norm(a))) << k;
+  }
 }

@@ -1,7 +1,9 @@
 // The people of one episode: who is in the world, where, how fast, and the contacts between them
 // and the chair. Each person follows the social force model (cdds/sim/social_force.hpp) toward
-// their next waypoint (or a flow's goal), integrated with semi-implicit Euler at the simulator's
-// sub-step; bodies do not overlap walls, boxes, each other or the chair (a contact pushes the
+// their next waypoint (or a flow's goal): the forces of others, the chair and walls are computed
+// every force period (0.1 s) and held, the desired force and the motion (semi-implicit Euler)
+// advance at the simulator's sub-step;
+// bodies do not overlap walls, boxes, each other or the chair (a contact pushes the
 // person out and stops their motion into it; the chair is not pushed). A contact with the chair
 // is chair-caused when the chair's footprint moves toward the person at the contact point faster
 // than kChairCausedSpeed, person-caused otherwise (docs/environment.md, "People").
@@ -18,6 +20,7 @@
 #include "cdds/core/rng.hpp"
 #include "cdds/sim/geometry.hpp"
 #include "cdds/sim/people_spec.hpp"
+#include "cdds/sim/social_force.hpp"
 
 namespace cdds::sim {
 
@@ -102,20 +105,23 @@ class Crowd {
   void spawn_flows(double t, double dt, const ChairMotion& chair);
   bool place_free(Vec2 p, double radius, const ChairMotion& chair, size_t skip) const;
   void start_flow_person(size_t i, int flow, Vec2 from, Vec2 to, double t);
-  bool settle_contacts(const ChairMotion& chair);
+  bool settle_contacts(const ChairMotion& chair, const RectQuery& footprint);
+  void compute_forces(const ChairMotion& chair, const RectQuery& footprint);
 
   std::shared_ptr<const PeopleSpec> spec_;
-  std::vector<Rect> obstacles_;
+  std::vector<RectQuery> obstacles_;
   std::vector<PersonState> slots_;
   std::vector<Slot> drive_;
   std::vector<Route> routes_;           // one per spec person (slots 0 .. people.size())
   std::vector<int> flow_first_;         // first slot of each flow
   std::vector<double> next_spawn_;      // s, per flow
-  std::vector<Vec2> accel_;             // per-step scratch (m/s^2)
+  std::vector<Vec2> accel_;             // per slot, held for a force period (m/s^2)
+  std::vector<std::vector<int>> near_;  // per slot, the obstacles near it this force period
   Rng rng_;
   int next_id_ = 0;
   int person_caused_ = 0;
   double walking_lost_ = 0;
+  double next_forces_ = 0;  // s, when the forces are computed again
 };
 
 // A value of `d` drawn from `rng` (cdds/sim/people_spec.hpp, Draw).

@@ -18,12 +18,17 @@
 // docs/environment.md, "People". Pure functions of their arguments: deterministic.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "cdds/sim/geometry.hpp"
 #include "cdds/sim/people_spec.hpp"
 
 namespace cdds::sim {
+
+// atan2(y, x) within 1e-5 rad, a fifth of libm's cost: the interaction's angles and a person's
+// heading need no more.
+double fast_atan2(double y, double x);
 
 // The desired force (m/s^2) toward `target` at `speed` (m/s); standing (speed 0) it brakes.
 Vec2 desired_force(const SocialForceSpec& m, Vec2 position, Vec2 velocity, Vec2 target,
@@ -48,5 +53,21 @@ Vec2 detour_force(const SocialForceSpec& m, Vec2 repulsion, Vec2 e, Vec2 from_ce
 
 // The point of rectangle `r` nearest to `p` (p itself when inside), and whether p is inside.
 Vec2 nearest_point(const Rect& r, Vec2 p, bool* inside = nullptr);
+
+// A rectangle with its rotation's cosine and sine and its bounding box, for many nearest-point
+// queries (the crowd's walls and boxes).
+struct RectQuery {
+  Rect rect;
+  double c = 1, s = 0;  // cos, sin of rect.angle
+  Vec2 lo, hi;          // m, bounding box
+  explicit RectQuery(const Rect& r);
+  // A lower bound of the distance from p to the rectangle (0 inside its bounding box).
+  double box_distance(Vec2 p) const {
+    const double dx = std::max({lo.x - p.x, 0.0, p.x - hi.x});
+    const double dy = std::max({lo.y - p.y, 0.0, p.y - hi.y});
+    return std::sqrt(dx * dx + dy * dy);
+  }
+  Vec2 nearest(Vec2 p, bool* inside = nullptr) const;
+};
 
 }  // namespace cdds::sim
