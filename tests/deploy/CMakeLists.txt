@@ -3,6 +3,11 @@ cdds_test(deploy_actor_model_test LABEL unit SOURCES actor_model_test.cpp
 cdds_test(deploy_policy_test LABEL unit SOURCES policy_test.cpp LIBS cdds_deploy cdds_core)
 cdds_test(deploy_footprint_guard_test LABEL unit SOURCES footprint_guard_test.cpp LIBS cdds_deploy)
 cdds_test(deploy_free_space_test LABEL unit SOURCES free_space_test.cpp LIBS cdds_deploy)
+# The footprint guard's parts, each alone (footprint_guard.hpp lists them).
+foreach(part motor_model guard_odometry scan_returns point_memory predicted_path clearance
+        seen_space command_choice)
+  cdds_test(deploy_${part}_test LABEL unit SOURCES ${part}_test.cpp LIBS cdds_deploy)
+endforeach()
 # The C client is compiled as C; the test links the deployment library alone.
 cdds_test(deploy_c_api_test LABEL unit SOURCES c_api_test.cpp c_api_example.c LIBS cdds_policy)
 target_include_directories(deploy_c_api_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
