@@ -59,8 +59,15 @@ def symbols(binary):
 
 # The parts of a call, by function name (inlined code counts to its caller).
 GROUPS = [
+    # FootprintGuard and its parts (footprint_guard.hpp lists them), the candidates' sort.
     ("guard (FootprintGuard, FreeSpace)", ("cdds::deploy::FootprintGuard", "cdds::deploy::FreeSpace",
-                                            "void std::__introsort_loop<cdds::deploy::FootprintGuard")),
+                                            "cdds::deploy::GuardOdometry", "cdds::deploy::ScanReturns",
+                                            "cdds::deploy::PointMemory", "cdds::deploy::Clearance",
+                                            "cdds::deploy::PredictedPath", "cdds::deploy::SeenSpace",
+                                            "cdds::deploy::BackUp", "cdds::deploy::MotorStep",
+                                            "cdds::deploy::command_candidates",
+                                            "void std::__introsort_loop<cdds::deploy::CommandCandidate",
+                                            "void std::__insertion_sort<cdds::deploy::CommandCandidate")),
     ("actor (Policy::forward, Eigen)", ("cdds::deploy::Policy::forward", "cdds::deploy::Policy::activate",
                                         "Eigen::", "float Eigen::")),
     ("observation, filter, arbitration (Policy::act_scan, finish, bin_scan, ...)",
