@@ -131,7 +131,7 @@ void arrow(SDL_Renderer* r, const View& view, double x, double y, double heading
 
 constexpr SDL_Color kChair{31, 119, 180, 255}, kBeam{255, 140, 0, 255}, kWall{90, 90, 90, 255},
     kGoal{200, 240, 200, 255}, kGuard{148, 0, 211, 255}, kUser{44, 160, 44, 255},
-    kSent{200, 30, 30, 255}, kPerson{123, 50, 148, 255}, kPersonBlind{190, 110, 40, 255};
+    kSent{200, 30, 30, 255}, kPerson{23, 190, 207, 255}, kPersonBlind{227, 119, 194, 255};
 
 // A disc as a fan of triangles.
 void fill_disc(SDL_Renderer* r, const View& view, double x, double y, double radius, SDL_Color c) {
@@ -141,7 +141,7 @@ void fill_disc(SDL_Renderer* r, const View& view, double x, double y, double rad
   fill_polygon(r, p, c);
 }
 
-// Each person: their body (purple if they yield to the chair, brown if they ignore it; paler
+// Each person: their body (cyan if they yield to the chair, pink if they ignore it; paler
 // when the LiDAR sees their legs only), an arrow along their velocity, and what the LiDAR sees of
 // them outlined in black.
 void draw_people(SDL_Renderer* r, const View& view, const sim::Crowd& crowd) {

@@ -68,7 +68,7 @@ assert counts.get(chair, 0) > 200, f"chair pixels: {counts.get(chair, 0)}"
 assert counts.get(beam, 0) > 200, f"beam pixels: {counts.get(beam, 0)}"
 print(f"screenshot {w}x{h}: chair {counts[chair]} and beam {counts[beam]} pixels (every second column)")
 EOF2
-# Among people (worlds/people): the screenshot shows them, purple for those who yield.
+# Among people (worlds/people): the screenshot shows them, cyan for those who yield.
 printf '0.0 key up down\n2 quit\n' > "$work/people.txt"
 "$cdds" drive --world worlds/people/lobby_yield.yaml --script "$work/people.txt" \
   --out "$work/people" --screenshot "$work/people.png" --speed 8 > /dev/null ||
@@ -86,7 +86,7 @@ while pos < len(data):
         idat += body
     pos += 12 + n
 raw = zlib.decompress(idat)
-person = bytes((123, 50, 148))
+person = bytes((23, 190, 207))
 count = sum(raw[y * (3 * w + 1) + 1:(y + 1) * (3 * w + 1)].count(person) for y in range(h))
 assert count > 2000, f"person pixels: {count}"
 print(f"people screenshot: {count} person pixels")
