@@ -88,7 +88,8 @@ void Crowd::reset(uint64_t seed, const std::vector<Rect>& obstacles, const Chair
   routes_.assign(s.people.size(), Route{});
   person_caused_ = 0;
   walking_lost_ = 0;
-  next_forces_ = 0;
+  next_walk_ = spec_->model.period;
+  last_walk_ = 0;
   for (size_t i = 0; i < s.people.size(); ++i) {
     const PersonSpec& ps = s.people[i];
     PersonState& p = slots_[i];
@@ -175,9 +176,6 @@ void Crowd::start_flow_person(size_t i, int flow, Vec2 from, Vec2 to, double t) 
   p.in_contact = false;
   const Vec2 d = to - from;
   p.heading = std::atan2(d.y, d.x);
-  accel_[i] = {0, 0};  // until the next force period
-  near_[i].clear();
-  for (size_t k = 0; k < obstacles_.size(); ++k) near_[i].push_back(static_cast<int>(k));
   drive_[i].goal = to;
   drive_[i].wait_until = t;
   drive_[i].done = false;
@@ -247,8 +245,8 @@ void Crowd::arrive(size_t i, double t) {
   }
 }
 
-// Every person's acceleration from the others, the chair and the walls, from the state now (so
-// that the order of the people does not matter); held until the next force period.
+// Every person's acceleration from the state now (so that the order of the people does not
+// matter).
 void Crowd::compute_forces(const ChairMotion& chair, const RectQuery& footprint) {
   const SocialForceSpec& m = spec_->model;
   const size_t n = slots_.size();
@@ -271,7 +269,7 @@ void Crowd::compute_forces(const ChairMotion& chair, const RectQuery& footprint)
     const PersonState& p = slots_[i];
     if (!p.active) continue;
     const Vec2 target = p.walking ? target_of(i) : p.position;
-    Vec2 f{0, 0};
+    Vec2 f = desired_force(m, p.position, p.velocity, target, p.walking ? p.preferred_speed : 0.0);
     Vec2 e{0, 0};  // the way they want to go
     if (p.walking && norm(target - p.position) > 1e-9)
       e = (1 / norm(target - p.position)) * (target - p.position);
@@ -282,13 +280,12 @@ void Crowd::compute_forces(const ChairMotion& chair, const RectQuery& footprint)
       const Vec2 away = obstacle_force(m, p.position, p.radius, q);
       f = f + away + detour_force(m, away, e, p.position - chair.center);
     }
-    // The walls and boxes near enough to matter until the next force period (a person moves
-    // at most max_speed_factor * 3 m/s * force_period in it): the sub-steps' contacts look no
-    // farther.
+    // The walls and boxes near enough to matter (the separation after the move looks no
+    // farther; a person moves at most max_speed_factor * 3 m/s * period).
     std::vector<int>& near = near_[i];
     near.clear();
     const double reach = p.radius + std::max(m.obstacle_range, 0.0) +
-                         m.max_speed_factor * 3.0 * m.force_period;
+                         m.max_speed_factor * 3.0 * m.period;
     for (size_t k = 0; k < obstacles_.size(); ++k)
       if (obstacles_[k].box_distance(p.position) < reach) near.push_back(static_cast<int>(k));
     if (p.walking) {  // walls do not push a standing person about
@@ -307,38 +304,43 @@ void Crowd::compute_forces(const ChairMotion& chair, const RectQuery& footprint)
 
 bool Crowd::step(double t, double dt, const ChairMotion& chair) {
   if (slots_.empty()) return false;
+  const RectQuery footprint(chair.footprint);
+  // The people walk at the crowd's period (the sub-step that reaches it moves them over the
+  // time since they last moved); the chair meets them where they are at every sub-step.
+  const double now = t + dt;
+  if (now >= next_walk_ - 1e-9) {
+    walk(last_walk_, now - last_walk_, chair, footprint);
+    last_walk_ = now;
+    next_walk_ += spec_->model.period;
+  }
+  return chair_contacts(chair, footprint);
+}
+
+void Crowd::walk(double t, double dt, const ChairMotion& chair, const RectQuery& footprint) {
   const SocialForceSpec& m = spec_->model;
   spawn_flows(t, dt, chair);
-  const RectQuery footprint(chair.footprint);
   const size_t n = slots_.size();
   for (size_t i = 0; i < n; ++i) {
     PersonState& p = slots_[i];
     if (p.active && !p.walking && !drive_[i].done && t >= drive_[i].wait_until) p.walking = true;
   }
-  if (t >= next_forces_ - 1e-9) {  // the forces of this force period
-    compute_forces(chair, footprint);
-    next_forces_ += m.force_period;
-  }
+  compute_forces(chair, footprint);
   for (size_t i = 0; i < n; ++i) {
     PersonState& p = slots_[i];
     if (!p.active) continue;
-    // The desired force at every sub-step (it is the relaxation toward the walk), the others
-    // as computed for this force period.
-    const Vec2 desired = desired_force(m, p.position, p.velocity, p.walking ? target_of(i) : p.position,
-                                       p.walking ? p.preferred_speed : 0.0);
-    p.velocity = p.velocity + dt * (accel_[i] + desired);
+    p.velocity = p.velocity + dt * accel_[i];
     const double v = norm(p.velocity), v_max = m.max_speed_factor * p.preferred_speed;
     if (v > v_max) p.velocity = (v_max / v) * p.velocity;
     p.position = p.position + dt * p.velocity;
   }
-  const bool chair_caused = settle_contacts(chair, footprint);
+  separate();
   for (size_t i = 0; i < n; ++i) {
     PersonState& p = slots_[i];
     if (!p.active) continue;
     const double v = norm(p.velocity);
     if (v > kTurnSpeed) p.heading = fast_atan2(p.velocity.y, p.velocity.x);
     p.gait_phase += 2 * M_PI * v * dt / m.stride;
-    if (p.gait_phase >= 2 * M_PI) p.gait_phase -= 2 * M_PI;
+    while (p.gait_phase >= 2 * M_PI) p.gait_phase -= 2 * M_PI;
     if (!p.walking) continue;
     const Vec2 to = target_of(i) - p.position;
     const double d = norm(to);
@@ -346,10 +348,9 @@ bool Crowd::step(double t, double dt, const ChairMotion& chair) {
       walking_lost_ += std::max(0.0, p.preferred_speed - dot(p.velocity, (1 / d) * to)) * dt;
     if (d < m.waypoint_radius) arrive(i, t + dt);
   }
-  return chair_caused;
 }
 
-bool Crowd::settle_contacts(const ChairMotion& chair, const RectQuery& footprint) {
+void Crowd::separate() {
   const size_t n = slots_.size();
   for (size_t i = 0; i < n; ++i) {
     PersonState& p = slots_[i];
@@ -372,6 +373,10 @@ bool Crowd::settle_contacts(const ChairMotion& chair, const RectQuery& footprint
       b.position = b.position + (overlap / 2) * u;
     }
   }
+}
+
+bool Crowd::chair_contacts(const ChairMotion& chair, const RectQuery& footprint) {
+  const size_t n = slots_.size();
   bool chair_caused = false;
   for (size_t i = 0; i < n; ++i) {
     PersonState& p = slots_[i];

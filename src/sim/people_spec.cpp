@@ -136,7 +136,7 @@ void parse_model(MapReader& r, WorldSpec& w) {
   s.n = m.get_in<double>("n", s.n, 0.0, 100.0);
   s.n_prime = m.get_in<double>("n_prime", s.n_prime, 0.0, 100.0);
   s.social_range = m.get_in<double>("social_range", s.social_range, 0.0, 100.0);
-  s.force_period = m.get_in<double>("force_period", s.force_period, 0.001, 1.0);
+  s.period = m.get_in<double>("period", s.period, 0.001, 1.0);
   s.waypoint_radius = m.get_in<double>("waypoint_radius", s.waypoint_radius, 0.01, 10.0);
   s.max_speed_factor = m.get_in<double>("max_speed_factor", s.max_speed_factor, 1.0, 10.0);
   s.stride = m.get_in<double>("stride", s.stride, 0.1, 10.0);

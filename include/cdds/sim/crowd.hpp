@@ -1,9 +1,8 @@
 // The people of one episode: who is in the world, where, how fast, and the contacts between them
 // and the chair. Each person follows the social force model (cdds/sim/social_force.hpp) toward
-// their next waypoint (or a flow's goal): the forces of others, the chair and walls are computed
-// every force period (0.1 s) and held, the desired force and the motion (semi-implicit Euler)
-// advance at the simulator's sub-step;
-// bodies do not overlap walls, boxes, each other or the chair (a contact pushes the
+// their next waypoint (or a flow's goal), integrated with semi-implicit Euler at the crowd's
+// period (0.1 s, the control period: the sub-step that completes a period moves them), and
+// the chair meets them at every sub-step; bodies do not overlap walls, boxes, each other or the chair (a contact pushes the
 // person out and stops their motion into it; the chair is not pushed). A contact with the chair
 // is chair-caused when the chair's footprint moves toward the person at the contact point faster
 // than kChairCausedSpeed, person-caused otherwise (docs/environment.md, "People").
@@ -70,8 +69,9 @@ class Crowd {
   // `obstacles` are this episode's walls, door pieces and boxes (copied); `chair` where the
   // chair starts.
   void reset(uint64_t seed, const std::vector<Rect>& obstacles, const ChairMotion& chair);
-  // Advances every person by `dt` s to time `t + dt`, the chair as given (already moved this
-  // sub-step), then settles contacts. Returns true if a chair-caused contact happened.
+  // One physics sub-step from `t` to `t + dt` s, the chair as given (already moved in it): the
+  // people walk when a period completes, then the contacts with the chair are settled.
+  // Returns true if a chair-caused contact happened.
   bool step(double t, double dt, const ChairMotion& chair);
 
   const std::vector<PersonState>& people() const { return slots_; }
@@ -105,8 +105,12 @@ class Crowd {
   void spawn_flows(double t, double dt, const ChairMotion& chair);
   bool place_free(Vec2 p, double radius, const ChairMotion& chair, size_t skip) const;
   void start_flow_person(size_t i, int flow, Vec2 from, Vec2 to, double t);
-  bool settle_contacts(const ChairMotion& chair, const RectQuery& footprint);
+  // One walk of the crowd over dt s from time t: spawns, forces, motion, walls and one another.
+  void walk(double t, double dt, const ChairMotion& chair, const RectQuery& footprint);
   void compute_forces(const ChairMotion& chair, const RectQuery& footprint);
+  void separate();  // out of walls, boxes and one another
+  // The contacts with the chair now; true if one is chair-caused.
+  bool chair_contacts(const ChairMotion& chair, const RectQuery& footprint);
 
   std::shared_ptr<const PeopleSpec> spec_;
   std::vector<RectQuery> obstacles_;
@@ -115,13 +119,14 @@ class Crowd {
   std::vector<Route> routes_;           // one per spec person (slots 0 .. people.size())
   std::vector<int> flow_first_;         // first slot of each flow
   std::vector<double> next_spawn_;      // s, per flow
-  std::vector<Vec2> accel_;             // per slot, held for a force period (m/s^2)
-  std::vector<std::vector<int>> near_;  // per slot, the obstacles near it this force period
+  std::vector<Vec2> accel_;             // per-walk scratch (m/s^2)
+  std::vector<std::vector<int>> near_;  // per slot, the obstacles near it at the last walk
   Rng rng_;
   int next_id_ = 0;
   int person_caused_ = 0;
   double walking_lost_ = 0;
-  double next_forces_ = 0;  // s, when the forces are computed again
+  double next_walk_ = 0;  // s, when the people walk next
+  double last_walk_ = 0;  // s, when they last did
 };
 
 // A value of `d` drawn from `rng` (cdds/sim/people_spec.hpp, Draw).

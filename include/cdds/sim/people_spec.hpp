@@ -92,8 +92,8 @@ struct SocialForceSpec {
   double factor_social = 2.1;     // weight of the person-person (and person-chair) force
   double factor_obstacle = 25.0;  // m/s^2, weight of the obstacle force (A / m)
   double sigma_obstacle = 0.08;   // m, range of the obstacle force (exp(-gap / sigma))
-  double obstacle_range = 1.0;    // m, walls and boxes farther than this exert nothing (at 1 m
-                                  // the force is below 1e-4 m/s^2)
+  double obstacle_range = 0.6;    // m, walls and boxes farther than this exert nothing (beyond
+                                  // 0.6 m the force is below 0.015 m/s^2)
   double detour = 1.0;            // weight of the push along an obstacle ahead (0: pedsim's
                                   // plain repulsion, in which a person can stall head-on)
   double lambda = 2.0;            // weight of the relative velocity in the interaction vector
@@ -102,9 +102,8 @@ struct SocialForceSpec {
   double n_prime = 3.0;           // angular decay of the slowing component
   double social_range = 10.0;     // m, others farther than this exert nothing (nearer, what is
                                   // below exp(-9) of the weight is left out too)
-  double force_period = 0.1;      // s, the social, chair and wall forces are computed again
-                                  // after this (held in between); the desired force, motion
-                                  // and contacts advance at every physics sub-step
+  double period = 0.1;            // s, the people's time step (forces and motion); contacts
+                                  // with the chair are checked at every physics sub-step
   double waypoint_radius = 0.3;   // m, a waypoint counts as reached within this distance
   double max_speed_factor = 1.3;  // a person never walks faster than this times their preferred
   double stride = 1.4;            // m, walked per gait cycle (the legs' swing; two steps)
