@@ -3,7 +3,8 @@
 // in the time). Prints the median of several runs. `--people 0,5,10,20` repeats the single-thread
 // run with that many people added to the world (walking back and forth between free points drawn
 // from a fixed seed, yielding to the chair), each count's runs alternating with the others', and
-// prints each rate as a share of the rate without people.
+// prints each rate, in steps per CPU-second of the thread (what it waited for a shared CPU left
+// out), as a share of the rate without people.
 #include <omp.h>
 #include <time.h>
 
@@ -133,13 +134,13 @@ void run_people(const std::shared_ptr<const env::WheelchairEnvConfig>& base,
   std::vector<std::vector<double>> rates(cfgs.size());
   for (int k = 0; k < o.repeats; ++k)
     for (size_t i = 0; i < cfgs.size(); ++i)
-      rates[i].push_back(run_once(cfgs[i], 1, o.steps, o.seed + k).wall_rate);
+      rates[i].push_back(run_once(cfgs[i], 1, o.steps, o.seed + k).cpu_rate);
   double without = 0;
   for (size_t i = 0; i < cfgs.size(); ++i)
     if (o.people[i] == 0) without = median(rates[i]);
   for (size_t i = 0; i < cfgs.size(); ++i) {
     const double m = median(rates[i]);
-    std::printf("people %d: %.0f steps/s (%.2f us/step)", o.people[i], m, 1e6 / m);
+    std::printf("people %d: %.0f steps per CPU-second (%.2f us/step)", o.people[i], m, 1e6 / m);
     if (without > 0) std::printf(", %.2f of the rate without people", m / without);
     std::printf("\n");
   }

@@ -14,6 +14,7 @@ constexpr int kSpawnDraws = 20;        // tries to find a free spot for a flow p
 constexpr double kSpawnGap = 0.1;      // m, free gap around a spawned person
 constexpr double kChairSpawnGap = 0.5;  // m, nobody appears closer than this to the chair
 constexpr double kTurnSpeed = 0.1;     // m/s, a person slower than this keeps their heading
+constexpr double kContactRelease = 0.1;  // m, the gap that ends a contact with the chair
 constexpr double kReferenceSpeed = 1.34;  // m/s, the legs swing leg_swing at this speed
 
 Vec2 point_in(Vec2 lo, Vec2 hi, Rng& rng) {
@@ -386,7 +387,9 @@ bool Crowd::chair_contacts(const ChairMotion& chair, const RectQuery& footprint)
     const Vec2 away = p.position - q;
     const double d = norm(away);
     if (!inside && d > p.radius + 1e-9) {
-      p.in_contact = false;
+      // A contact ends once they are kContactRelease apart (not at every sub-step a person
+      // walking at the back of a moving chair is pushed clear and catches up again).
+      if (d > p.radius + kContactRelease) p.in_contact = false;
       continue;
     }
     Vec2 normal = inside || d < 1e-12 ? p.position - chair.center : away;

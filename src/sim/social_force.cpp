@@ -57,8 +57,11 @@ Vec2 interaction_force(const SocialForceSpec& m, Vec2 position, Vec2 velocity, V
                                    : fast_atan2(radii, std::sqrt(d * d - radii * radii));
   const double sign = theta > 0 ? 1.0 : theta < 0 ? -1.0 : 0.0;
   theta = sign * std::max(0.0, std::abs(theta) - cone);
-  const double slow = -std::exp(-gap / b - (m.n_prime * b * theta) * (m.n_prime * b * theta));
-  const double turn = -sign * std::exp(-gap / b - (m.n * b * theta) * (m.n * b * theta));
+  const double turn_arg = (m.n * b * theta) * (m.n * b * theta);
+  const double slow_arg = (m.n_prime * b * theta) * (m.n_prime * b * theta);
+  if (gap / b + std::min(turn_arg, slow_arg) > kNegligible) return {0, 0};  // off a collision course
+  const double slow = -std::exp(-gap / b - slow_arg);
+  const double turn = -sign * std::exp(-gap / b - turn_arg);
   return m.factor_social * (slow * t + turn * t_left);
 }
 

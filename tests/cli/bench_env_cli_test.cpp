@@ -19,7 +19,7 @@ TEST(BenchEnvCli, ComparesCountsOfPeople) {
   const size_t at = r.output.find("people 5: ");
   ASSERT_NE(at, std::string::npos) << r.output;
   double rate = 0, us = 0, share = 0;
-  ASSERT_EQ(std::sscanf(r.output.c_str() + at, "people 5: %lf steps/s (%lf us/step), %lf of the rate",
+  ASSERT_EQ(std::sscanf(r.output.c_str() + at, "people 5: %lf steps per CPU-second (%lf us/step), %lf of the rate",
                         &rate, &us, &share), 3) << r.output;
   EXPECT_GT(rate, 0);
   EXPECT_GT(share, 0);

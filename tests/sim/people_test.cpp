@@ -446,3 +446,19 @@ TEST(SocialForce, TheForceBetweenTwoPeopleIsOneForceAndItsOpposite) {
     ASSERT_LT(norm(a + b), 1e-12 * (1 + norm(a))) << k;
   }
 }
+
+TEST(People, APersonPressingOnTheBackOfAMovingChairIsOneContactOfTheirs) {
+  Simulation sim = make_sim(R"(name: behind
+arena: {width: 30, height: 4}
+people:
+  - {route: [[0.5, 2], [29, 2]], speed: 1.5, radius: 0.25, reacts: ignore}
+start: {pose: [2.5, 2, 0]}
+)");
+  sim.reset(1);
+  for (int k = 0; k < 150; ++k) {
+    sim.step(0.4, 0);  // slower than the person, away from them
+    ASSERT_FALSE(sim.collided()) << "step " << k;
+  }
+  EXPECT_EQ(sim.crowd().person_caused_contacts(), 1);
+  EXPECT_EQ(sim.nearest_person_distance(), 0.0);  // still pressing on it
+}
