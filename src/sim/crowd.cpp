@@ -15,6 +15,7 @@ constexpr double kSpawnGap = 0.1;      // m, free gap around a spawned person
 constexpr double kChairSpawnGap = 0.5;  // m, nobody appears closer than this to the chair
 constexpr double kTurnSpeed = 0.1;     // m/s, a person slower than this keeps their heading
 constexpr double kContactRelease = 0.1;  // m, the gap that ends a contact with the chair
+constexpr double kSpotReach = 0.5;     // m, a standing person pushed this far steps back at full speed
 constexpr double kReferenceSpeed = 1.34;  // m/s, the legs swing leg_swing at this speed
 
 Vec2 point_in(Vec2 lo, Vec2 hi, Rng& rng) {
@@ -111,7 +112,7 @@ void Crowd::reset(uint64_t seed, const std::vector<Rect>& obstacles, const Chair
       }
       r.points.push_back(at);
     }
-    p.position = r.points[0];
+    p.position = drive_[i].spot = r.points[0];
     r.target = r.points.size() > 1 ? 1 : 0;
     drive_[i].done = r.points.size() == 1;
     if (r.points.size() > 1) {
@@ -229,6 +230,7 @@ void Crowd::arrive(size_t i, double t) {
   Route& r = routes_[i];
   const int n = static_cast<int>(r.points.size());
   const double pause = ps.route[static_cast<size_t>(r.target)].pause;
+  d.spot = r.points[static_cast<size_t>(r.target)];
   switch (ps.mode) {
     case RouteMode::kOnce:
       if (r.target == n - 1) d.done = true;
@@ -259,7 +261,7 @@ void Crowd::compute_forces(const ChairMotion& chair, const RectQuery& footprint)
     if (!p.active) continue;
     for (size_t j = i + 1; j < n; ++j) {
       const PersonState& q = slots_[j];
-      if (!q.active) continue;
+      if (!q.active || (!p.walking && !q.walking)) continue;  // two standing keep their places
       const Vec2 f = interaction_force(m, p.position, p.velocity, q.position, q.velocity,
                                        p.radius + q.radius);
       accel_[i] = accel_[i] + f;
@@ -269,8 +271,12 @@ void Crowd::compute_forces(const ChairMotion& chair, const RectQuery& footprint)
   for (size_t i = 0; i < n; ++i) {
     const PersonState& p = slots_[i];
     if (!p.active) continue;
-    const Vec2 target = p.walking ? target_of(i) : p.position;
-    Vec2 f = desired_force(m, p.position, p.velocity, target, p.walking ? p.preferred_speed : 0.0);
+    // Walking, toward the target; standing, back to their spot if someone pushed them off it
+    // (slowing within kSpotReach of it).
+    const Vec2 target = p.walking ? target_of(i) : drive_[i].flow >= 0 ? p.position : drive_[i].spot;
+    const double speed = p.walking ? p.preferred_speed
+                                   : p.preferred_speed * std::min(1.0, norm(target - p.position) / kSpotReach);
+    Vec2 f = desired_force(m, p.position, p.velocity, target, speed);
     Vec2 e{0, 0};  // the way they want to go
     if (p.walking && norm(target - p.position) > 1e-9)
       e = (1 / norm(target - p.position)) * (target - p.position);

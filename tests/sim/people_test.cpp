@@ -462,3 +462,28 @@ start: {pose: [2.5, 2, 0]}
   EXPECT_EQ(sim.crowd().person_caused_contacts(), 1);
   EXPECT_EQ(sim.nearest_person_distance(), 0.0);  // still pressing on it
 }
+
+TEST(People, StandingPeopleKeepTheirPlacesAndStepBackWhenPushed) {
+  // Two people talking 0.6 m apart do not drift apart; a yielding one the chair drives past
+  // makes room and then goes back to their spot.
+  Simulation sim = make_sim(R"(name: standing
+arena: {width: 12, height: 6}
+people:
+  - {route: [[3, 4.0]], radius: 0.25}
+  - {route: [[3.6, 4.0]], radius: 0.25}
+  - {route: [[7, 3.45]], radius: 0.25, reacts: yield}
+start: {pose: [1.5, 3, 0]}
+)");
+  sim.reset(1);
+  double pushed = 0;
+  for (int k = 0; k < 300; ++k) {
+    sim.step(k < 160 ? 0.5 : 0.0, 0);
+    pushed = std::max(pushed, norm(sim.crowd().people()[2].position - Vec2{7, 3.45}));
+    ASSERT_FALSE(sim.collided()) << "step " << k;
+  }
+  const auto& ps = sim.crowd().people();
+  EXPECT_LT(norm(ps[0].position - Vec2{3, 4.0}), 0.01);
+  EXPECT_LT(norm(ps[1].position - Vec2{3.6, 4.0}), 0.01);
+  EXPECT_GT(pushed, 0.2) << "they made room for the chair";
+  EXPECT_LT(norm(ps[2].position - Vec2{7, 3.45}), 0.05) << "and went back";
+}

@@ -97,6 +97,7 @@ class Crowd {
     double wait_until = 0;  // s, standing until then (start time, pause)
     bool done = false;      // a person on a route at its end (once)
     Vec2 goal;              // flow people: where they walk to
+    Vec2 spot;              // where a person on a route stands while not walking
     int flow = -1;          // index of its flow, -1 for a person on a route
   };
 
