@@ -21,10 +21,11 @@ function(cdds_area name)
 endfunction()
 
 cdds_area(core DEPS Eigen3::Eigen)
-# The HDF5 wrapper (src/io/h5_file.cpp) and the files' checksums (h5_checksum.cpp, sha256.cpp)
+# The HDF5 wrapper (src/io/h5_file.cpp) and the files' checksums (h5_checksum.cpp, sha256.cpp,
+# file_digest.cpp)
 # are a library of their own, depending on HDF5 only, so that the deployment library can use
 # them without yaml-cpp or anything else of the training side.
-set(CDDS_H5_SOURCES h5_file.cpp h5_checksum.cpp sha256.cpp)
+set(CDDS_H5_SOURCES h5_file.cpp h5_checksum.cpp file_digest.cpp sha256.cpp)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/io/h5_file.cpp)
   list(TRANSFORM CDDS_H5_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/io/ OUTPUT_VARIABLE h5_srcs)
   add_library(cdds_h5 STATIC ${h5_srcs})

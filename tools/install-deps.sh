@@ -22,6 +22,7 @@ packages=(
   libeigen3-dev      # Eigen 3.4: linear algebra for the networks
   libbox2d-dev       # Box2D 2.4: the 2D physics simulator
   libhdf5-dev        # HDF5: checkpoints and exported policies
+  hdf5-tools         # h5dump, h5ls: the tests check that a file with its digest (a user block) reads in them
   libyaml-cpp-dev    # yaml-cpp: configs and world files
   libcli11-dev       # CLI11: the command line
   libgtest-dev libgmock-dev  # GoogleTest: the test suite

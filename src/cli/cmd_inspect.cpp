@@ -1,8 +1,9 @@
 // cdds inspect FILE: what an actor.h5 or checkpoint.h5 holds and whether it verifies
-// (docs/formats.md). Everything readable is printed first, straight from the datasets, so that
-// a corrupt file still shows what it is; then the verdict: exit 0 when every checksum matches
-// and the file loads (a file of before checksums: 0 with a warning), 2 with a one-line error
-// naming the file and the item otherwise.
+// (docs/formats.md). The whole-file digest comes first, with plain reads: a file that does not
+// match it is refused (exit 2, one line) before HDF5 reads it. Everything readable is printed
+// next, straight from the datasets, so that a corrupt file still shows what it is; then the
+// verdict: exit 0 when every checksum matches and the file loads (a file of before digests or
+// checksums: 0 with a warning), 2 with a one-line error naming the file and the item otherwise.
 #include <cstdio>
 #include <sstream>
 #include <string>
@@ -124,6 +125,16 @@ void inspect(const std::string& path) {
   } else {
     print_checkpoint(f);
   }
+  const io::FileDigest& digest = f.file_digest();
+  if (digest.present) {
+    std::printf("file digest: verified (sha256 %s of the %llu bytes after the %zu-byte user "
+                "block)\n",
+                digest.sha256.c_str(), static_cast<unsigned long long>(digest.bytes),
+                io::kUserBlockBytes);
+  } else {
+    std::printf("file digest: absent (written before cdds wrote them: HDF5 read it unverified, "
+                "--require-digest refuses it)\n");
+  }
   const bool has_sum = f.has_attribute("", io::kContentChecksumKey);
   std::printf("content_sha256: %s\n",
               has_sum ? f.attribute("", io::kContentChecksumKey).c_str() : "(none)");
@@ -151,7 +162,8 @@ void register_inspect(CLI::App& app) {
   auto path = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand(
       "inspect", "What an actor.h5 or checkpoint.h5 holds (layers, deployment settings, config, "
-                 "revision, checksum) and whether it verifies; exit 2 if it does not");
+                 "revision, file digest, checksum) and whether it verifies; exit 2 if it does "
+                 "not");
   cmd->add_option("file", *path, "An exported actor or a training checkpoint")->required();
   cmd->callback([path] { inspect(*path); });
 }

@@ -3,6 +3,7 @@
 #include <exception>
 
 #include "cdds/core/error.hpp"
+#include "cdds/io/file_digest.hpp"
 #include "commands.hpp"
 
 namespace cdds::cli {
@@ -12,6 +13,11 @@ int g_exit_code = 0;
 int main(int argc, char** argv) {
   CLI::App app{"cdds: a TD3 assisted-driving system for electric wheelchairs"};
   app.require_subcommand(1);
+  // Before or after the subcommand (fallthrough: the subcommands pass it up to here).
+  app.fallthrough();
+  app.add_flag_callback("--require-digest", [] { cdds::io::require_file_digests(true); },
+                        "Refuse an HDF5 file (actor, checkpoint) without a whole-file digest, "
+                        "before HDF5 reads it (docs/formats.md, \"File digest\")");
   const char* set = cdds::cli::instruction_set();
   const char* march = set[0] ? set : "no -march flag";
   app.set_version_flag("--version",

@@ -354,8 +354,13 @@ void save_actor(const std::string& path, const ActorModel& model) {
   writer.commit();
 }
 
-ActorModel load_actor(const std::string& path) {
-  const io::H5File f = io::H5File::open_read(path);
+ActorModel load_actor(const std::string& path, const LoadOptions& options) {
+  const io::H5File f = io::H5File::open_read(
+      path, options.require_digest ? io::DigestRule::kRequire : io::DigestRule::kAllowAbsent);
+  if (!f.file_digest().present) {
+    io::warn_once(path + ": no file digest (written before cdds wrote them), read by HDF5 "
+                  "unverified; re-export it once: cdds export --actor " + path + " --out NEW.h5");
+  }
   if (!f.has_attribute("", "format")) {
     bad(path, "/@format", "missing: not a cdds actor file (expected \"" +
                               std::string(kActorFormat) + "\")");
@@ -477,6 +482,7 @@ ActorModel load_actor(const std::string& path) {
   if (m.obs_layout.empty()) bad(path, "meta/obs_layout", "is empty");
   validate_actor(model, path);
   model.content_sha256 = check.content_sha256;
+  model.file_sha256 = f.file_digest().sha256;
   return model;
 }
 

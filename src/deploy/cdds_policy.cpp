@@ -28,12 +28,23 @@ void write_error(char* err, size_t err_len, const std::string& message) {
 extern "C" {
 
 cdds_policy* cdds_policy_load(const char* path, char* err, size_t err_len) {
+  return cdds_policy_load_flags(path, 0, err, err_len);
+}
+
+cdds_policy* cdds_policy_load_flags(const char* path, unsigned flags, char* err, size_t err_len) {
   if (path == nullptr) {
     write_error(err, err_len, "cdds_policy_load: path is NULL");
     return nullptr;
   }
+  if ((flags & ~CDDS_POLICY_REQUIRE_DIGEST) != 0) {
+    write_error(err, err_len, std::string(path) + ": cdds_policy_load_flags: unknown flags " +
+                                  std::to_string(flags & ~CDDS_POLICY_REQUIRE_DIGEST));
+    return nullptr;
+  }
   try {
-    cdds_policy* p = new cdds_policy(cdds::deploy::Policy::load(path));
+    cdds::deploy::LoadOptions options;
+    options.require_digest = (flags & CDDS_POLICY_REQUIRE_DIGEST) != 0;
+    cdds_policy* p = new cdds_policy(cdds::deploy::Policy::load(path, options));
     write_error(err, err_len, "");
     return p;
   } catch (const std::exception& e) {
@@ -89,6 +100,10 @@ float cdds_policy_v_max(const cdds_policy* policy) {
 
 float cdds_policy_omega_max(const cdds_policy* policy) {
   return policy != nullptr ? static_cast<float>(policy->policy.meta().omega_max) : 0.0f;
+}
+
+int cdds_policy_digest_verified(const cdds_policy* policy) {
+  return policy != nullptr && !policy->policy.model().file_sha256.empty() ? 1 : 0;
 }
 
 void cdds_policy_free(cdds_policy* policy) { delete policy; }

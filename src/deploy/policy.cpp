@@ -34,7 +34,9 @@ Policy::Policy(ActorModel model) : model_(std::move(model)) {
                            m.control_period, m.v_max, m.omega_max});
 }
 
-Policy Policy::load(const std::string& path) { return Policy(load_actor(path)); }
+Policy Policy::load(const std::string& path, const LoadOptions& options) {
+  return Policy(load_actor(path, options));
+}
 
 const Eigen::VectorXf& Policy::forward() {
   const Eigen::VectorXf* x = &obs_;

@@ -204,6 +204,7 @@ H5File::H5File(int64_t id, std::string path, bool writable)
 H5File::H5File(H5File&& other) noexcept
     : id_(std::exchange(other.id_, -1)), path_(std::move(other.path_)),
       writable_(other.writable_), file_bytes_(other.file_bytes_),
+      file_digest_(std::move(other.file_digest_)),
       written_digests_(std::move(other.written_digests_)) {}
 
 H5File& H5File::operator=(H5File&& other) noexcept {
@@ -213,6 +214,7 @@ H5File& H5File::operator=(H5File&& other) noexcept {
     path_ = std::move(other.path_);
     writable_ = other.writable_;
     file_bytes_ = other.file_bytes_;
+    file_digest_ = std::move(other.file_digest_);
     written_digests_ = std::move(other.written_digests_);
   }
   return *this;
@@ -225,21 +227,25 @@ H5File::~H5File() {
   }
 }
 
-H5File H5File::create(const std::string& path) {
+H5File H5File::create(const std::string& path, size_t user_block) {
   silence_hdf5();
   Hid fapl = file_access_plist();
   Hid fcpl = untimed(H5P_FILE_CREATE);  // the root group
+  if (user_block > 0 && H5Pset_userblock(fcpl.get(), user_block) < 0)
+    throw RuntimeError(with_detail(path + ": bad HDF5 user block size " + std::to_string(user_block)));
   const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get());
   if (id < 0) throw RuntimeError(with_detail(path + ": cannot create HDF5 file"));
   return H5File(id, path, true);
 }
 
-H5File H5File::open_read(const std::string& path) {
+H5File H5File::open_read(const std::string& path, DigestRule rule) {
   silence_hdf5();
   const std::string prefix = path + ": not a readable HDF5 file";
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(prefix + " (no such file)");
   if (std::filesystem::is_directory(path, ec)) throw InputError(prefix + " (a directory)");
+  // The whole file against its digest before HDF5 parses any of it (file_digest.hpp).
+  FileDigest digest = verify_file_digest(path, rule);
   const htri_t is_h5 = H5Fis_hdf5(path.c_str());
   if (is_h5 == 0) throw InputError(prefix + " (no HDF5 signature)");
   if (is_h5 < 0) throw InputError(with_detail(prefix));
@@ -248,6 +254,7 @@ H5File H5File::open_read(const std::string& path) {
   if (id < 0) throw InputError(with_detail(prefix));
   H5File f(id, path, false);
   f.file_bytes_ = static_cast<uint64_t>(std::filesystem::file_size(path, ec));
+  f.file_digest_ = std::move(digest);
   return f;
 }
 
@@ -609,7 +616,7 @@ int64_t H5File::attribute_int(const std::string& object, const std::string& key)
 AtomicH5Writer::AtomicH5Writer(std::string path)
     : path_(std::move(path)),
       temp_path_(path_ + ".tmp-" + std::to_string(static_cast<long>(::getpid()))),
-      file_(H5File::create(temp_path_)) {}
+      file_(H5File::create(temp_path_, kUserBlockBytes)) {}
 
 AtomicH5Writer::~AtomicH5Writer() {
   if (committed_) return;
@@ -624,6 +631,7 @@ void AtomicH5Writer::commit() {
   if (committed_) return;
   try {
     file_.close();
+    seal_file_digest(temp_path_);  // after HDF5 let go of the file, before it gets its name
   } catch (...) {
     std::remove(temp_path_.c_str());
     committed_ = true;  // nothing left to clean up

@@ -56,7 +56,10 @@ void save_checkpoint(const std::string& path, const CheckpointHeader& header,
 }
 
 static io::H5File open_checkpoint(const std::string& path) {
-  io::H5File f = io::H5File::open_read(path);
+  io::H5File f = io::H5File::open_read(path);  // its digest first (`--require-digest`: required)
+  if (!f.file_digest().present)
+    io::warn_once(path + ": no file digest (written before cdds wrote them), read by HDF5 "
+                  "unverified; the next checkpoint of the run will have one");
   if (!f.has_attribute("", "format") || f.attribute("", "format") != kCheckpointFormat)
     throw InputError(path + ": not a cdds checkpoint (no format=\"" + kCheckpointFormat +
                      "\" attribute)");

@@ -118,6 +118,56 @@ TEST_F(InspectCliTest, ACheckpointIsDescribedAndVerifies) {
       << bad.output;
 }
 
+// The whole-file digest (docs/formats.md, "File digest"): shown by inspect; a raw changed byte
+// is refused by inspect and eval with one line, before HDF5 read the file (nothing of it
+// printed); a file without one is inspected with "absent" and refused with --require-digest,
+// given before or after the subcommand.
+TEST_F(InspectCliTest, TheFileDigestIsShownCheckedFirstAndRequiredOnRequest) {
+  const auto ok = run_cdds("inspect " + actor_);
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  const std::string digest = cdds::deploy::load_actor(actor_).file_sha256;
+  EXPECT_NE(ok.output.find("file digest: verified (sha256 " + digest + " of the "),
+            std::string::npos)
+      << ok.output;
+  cdds::test::xor_byte(actor_, cdds::test::dataset_offset(actor_, "actor/layer1/W") + 5, 0x01);
+  const std::string error = "cdds: error: " + actor_ +
+                            ": file digest: the file's SHA-256 does not match its digest";
+  for (const std::string& cmd :
+       {"inspect " + actor_, "eval --controllers cdds --policy " + actor_ +
+                                 " --world worlds/eval/corridor.yaml --runs 1 --out " +
+                                 (dir_ / "eval").string()}) {
+    const auto r = run_cdds(cmd);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(error), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("layers:"), std::string::npos) << r.output;
+  }
+  cdds::deploy::save_actor(actor_, model_);
+  cdds::test::strip_file_digest(actor_);
+  const auto absent = run_cdds("inspect " + actor_);
+  EXPECT_EQ(absent.exit_code, 0) << absent.output;
+  EXPECT_NE(absent.output.find("file digest: absent"), std::string::npos) << absent.output;
+  EXPECT_NE(absent.output.find("verifies: yes"), std::string::npos) << absent.output;
+  for (const std::string& cmd : {"--require-digest inspect " + actor_,
+                                 "inspect --require-digest " + actor_,
+                                 "export --actor " + actor_ + " --out " +
+                                     (dir_ / "y.h5").string() + " --require-digest"}) {
+    const auto r = run_cdds(cmd);
+    EXPECT_EQ(r.exit_code, 2) << cmd << "\n" << r.output;
+    EXPECT_NE(r.output.find("cdds: error: " + actor_ + ": no file digest"), std::string::npos)
+        << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "y.h5"));
+  // Re-exported, it has one again.
+  const auto exported = run_cdds("export --actor " + actor_ + " --out " + (dir_ / "z.h5").string());
+  EXPECT_EQ(exported.exit_code, 0) << exported.output;
+  EXPECT_EQ(run_cdds("--require-digest inspect " + (dir_ / "z.h5").string()).exit_code, 0);
+  // The fuzzer's HDF5 heap overflow, refused before HDF5 parses it.
+  const auto finding = run_cdds("inspect --require-digest " + std::string(CDDS_SOURCE_DIR) +
+                                "/tests/deploy/data/hdf5_attribute_heap_overflow.h5");
+  EXPECT_EQ(finding.exit_code, 2) << finding.output;
+  EXPECT_NE(finding.output.find("no file digest"), std::string::npos) << finding.output;
+}
+
 TEST_F(InspectCliTest, OtherFilesAreClearErrors) {
   const auto missing = run_cdds("inspect " + (dir_ / "none.h5").string());
   EXPECT_EQ(missing.exit_code, 2) << missing.output;

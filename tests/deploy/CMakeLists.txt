@@ -20,3 +20,7 @@ cdds_test(deploy_actor_checksum_test LABEL unit SOURCES actor_checksum_test.cpp
           LIBS cdds_policy cdds_core)
 # Recordings of a policy's calls (cdds eval --record-inputs, cdds_replay).
 cdds_test(deploy_recording_test LABEL unit SOURCES recording_test.cpp LIBS cdds_deploy cdds_core)
+# The whole-file digest of actor.h5 (its HDF5 user block), checked before HDF5 reads the file;
+# the fuzzer's HDF5 heap overflow (data/) refused (under ASan in tools/test_sanitize.sh).
+cdds_test(deploy_file_digest_test LABEL unit SOURCES file_digest_test.cpp
+          LIBS cdds_policy cdds_core)

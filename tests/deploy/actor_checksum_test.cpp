@@ -167,7 +167,12 @@ TEST_F(ActorChecksumTest, AFileWithoutChecksumsLoadsWithOneWarning) {
   EXPECT_EQ(a.content_sha256, "");
   EXPECT_EQ(a.W[1], model_.W[1]);
   EXPECT_EQ(b.meta.guard.margin, model_.meta.guard.margin);
+  // Written before checksums is written before file digests too: a warning for each, once.
   EXPECT_EQ(err, "cdds: warning: " + path_ +
+                     ": no file digest (written before cdds wrote them), read by HDF5 "
+                     "unverified; re-export it once: cdds export --actor " + path_ +
+                     " --out NEW.h5\n"
+                     "cdds: warning: " + path_ +
                      ": no content checksum (written before cdds checked them), loaded "
                      "unverified; re-export it once: cdds export --actor " + path_ +
                      " --out NEW.h5\n");
@@ -185,6 +190,7 @@ TEST_F(ActorChecksumTest, PartlyStrippedChecksumsAreRefused) {
     const hid_t f = H5Fopen(path_.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     H5Adelete(f, "content_sha256");
     H5Fclose(f);
+    cdds::test::reseal(path_);  // the checks behind the file digest
   }
   const std::string msg = load_error();
   EXPECT_NE(msg.find("/@content_sha256: missing, but"), std::string::npos) << msg;
@@ -235,6 +241,7 @@ TEST_F(ActorChecksumTest, ANameWithANewlineGivesAOneLineError) {
     H5Dclose(d);
     H5Sclose(space);
     H5Fclose(f);
+    cdds::test::reseal(path_);
   }
   expect_refused("meta/two\\nlines", "no checksum (a dataset added after the file was written)");
 }
@@ -246,6 +253,7 @@ TEST_F(ActorChecksumTest, AGroupLinkedIntoItselfIsRefused) {
     const hid_t f = H5Fopen(path_.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     ASSERT_GE(H5Lcreate_hard(f, "meta", f, "meta/loop", H5P_DEFAULT, H5P_DEFAULT), 0);
     H5Fclose(f);
+    cdds::test::reseal(path_);
   }
   for (const std::string& msg : {load_error(), c_api_error()}) {
     EXPECT_EQ(msg.rfind(path_ + ": meta/loop/loop", 0), 0u) << msg;

@@ -22,6 +22,25 @@ xvfb_pid=$!
 for _ in $(seq 100); do [ -e /tmp/.X11-unix/X$display ] && break; sleep 0.05; done
 export DISPLAY=:$display
 
+# A PNG screenshot's pixels (8-bit RGB, filter 0 rows, as cdds drive writes them), for the checks below.
+cat > "$work/png_rgb.py" << 'EOF2'
+import struct, zlib
+def read(path):
+    data = open(path, "rb").read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
+    pos, idat, w, h = 8, b"", 0, 0
+    while pos < len(data):
+        n, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + n]
+        if kind == b"IHDR":
+            w, h = struct.unpack(">II", body[:8])
+        if kind == b"IDAT":
+            idat += body
+        pos += 12 + n
+    return w, h, zlib.decompress(idat)
+EOF2
+export PYTHONPATH="$work"
+
 cat > "$work/script.txt" << 'EOF2'
 # hold the stick forward; the assistance steers through the door
 0.0 key up down
@@ -38,19 +57,9 @@ ls "$work/drive/trajectories/"*.svg > /dev/null || fail "no trajectory picture"
 pixel=$(echo "$out" | sed -n 's/.*pixel (\([0-9]*\), \([0-9]*\)).*/\1 \2/p')
 [ -n "$pixel" ] || fail "no chair pixel in: $out"
 /usr/bin/python3 - "$work/shot.png" $pixel << 'EOF2'
-import struct, sys, zlib
-data = open(sys.argv[1], "rb").read()
-assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
-pos, idat, w, h = 8, b"", 0, 0
-while pos < len(data):
-    n, kind = struct.unpack(">I4s", data[pos:pos + 8])
-    body = data[pos + 8:pos + 8 + n]
-    if kind == b"IHDR":
-        w, h = struct.unpack(">II", body[:8])
-    if kind == b"IDAT":
-        idat += body
-    pos += 12 + n
-raw = zlib.decompress(idat)
+import sys
+from png_rgb import read
+w, h, raw = read(sys.argv[1])
 stride = 3 * w + 1
 def px(x, y):
     i = y * stride + 1 + 3 * x
@@ -74,18 +83,9 @@ printf '0.0 key up down\n2 quit\n' > "$work/people.txt"
   --out "$work/people" --screenshot "$work/people.png" --speed 8 > /dev/null ||
   fail "cdds drive among people failed"
 /usr/bin/python3 - "$work/people.png" << 'EOF2'
-import struct, sys, zlib
-data = open(sys.argv[1], "rb").read()
-pos, idat, w, h = 8, b"", 0, 0
-while pos < len(data):
-    n, kind = struct.unpack(">I4s", data[pos:pos + 8])
-    body = data[pos + 8:pos + 8 + n]
-    if kind == b"IHDR":
-        w, h = struct.unpack(">II", body[:8])
-    if kind == b"IDAT":
-        idat += body
-    pos += 12 + n
-raw = zlib.decompress(idat)
+import sys
+from png_rgb import read
+w, h, raw = read(sys.argv[1])
 person = bytes((23, 190, 207))
 count = sum(raw[y * (3 * w + 1) + 1:(y + 1) * (3 * w + 1)].count(person) for y in range(h))
 assert count > 2000, f"person pixels: {count}"

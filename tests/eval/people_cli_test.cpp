@@ -2,34 +2,21 @@
 // scenario has its people rows and columns, the per-run pictures show the people, the output is
 // the same on 1 and 2 threads, and a suite without people writes no people columns.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "support/run_command.hpp"
+
 namespace fs = std::filesystem;
+using cdds::test::run_cdds;
+using cdds::test::slurp;
 
 namespace {
 
 const std::string kSource = CDDS_SOURCE_DIR;
-
-int run_cdds(const std::string& args, const fs::path& tmp) {
-  const std::string cmd = std::string(CDDS_BINARY) + " " + args + " > " +
-                          (tmp / "stdout.txt").string() + " 2> " + (tmp / "stderr.txt").string();
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> out;
@@ -40,8 +27,7 @@ std::vector<std::string> split(const std::string& line) {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("cdds_people_cli_" + name);
-  fs::remove_all(d);
+  const fs::path d = cdds::test::fresh_dir("people_cli_" + name);
   fs::create_directories(d);
   return d;
 }
@@ -53,10 +39,10 @@ TEST(PeopleSuite, EveryControllerRunsAmongPeopleOnOneAndTwoThreadsAlike) {
   const std::string common = "eval --controllers cdds,vfh,brs --policy " + kSource +
                              "/policies/cdds_default.h5 --suite " + kSource +
                              "/worlds/people --runs 2 --out ";
-  ASSERT_EQ(run_cdds(common + (tmp / "one").string() + " --threads 1", tmp), 0)
-      << slurp(tmp / "stderr.txt");
-  ASSERT_EQ(run_cdds(common + (tmp / "two").string() + " --threads 2", tmp), 0)
-      << slurp(tmp / "stderr.txt");
+  const auto one = run_cdds(common + (tmp / "one").string() + " --threads 1");
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  const auto two = run_cdds(common + (tmp / "two").string() + " --threads 2");
+  ASSERT_EQ(two.exit_code, 0) << two.output;
   const std::string csv = slurp(tmp / "one" / "results.csv");
   EXPECT_EQ(csv, slurp(tmp / "two" / "results.csv"));
   EXPECT_EQ(slurp(tmp / "one" / "table.md"), slurp(tmp / "two" / "table.md"));
@@ -119,10 +105,9 @@ TEST(PeopleSuite, EveryControllerRunsAmongPeopleOnOneAndTwoThreadsAlike) {
 
 TEST(PeopleSuite, ASuiteWithoutPeopleHasNoPeopleColumnsOrRows) {
   const fs::path tmp = fresh_dir("none");
-  ASSERT_EQ(run_cdds("eval --controllers vfh,brs --world " + kSource +
-                         "/worlds/eval/corridor.yaml --runs 1 --out " + (tmp / "out").string(),
-                     tmp),
-            0);
+  const auto r = run_cdds("eval --controllers vfh,brs --world " + kSource +
+                          "/worlds/eval/corridor.yaml --runs 1 --out " + (tmp / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(slurp(tmp / "out" / "results.csv").find("chair_caused"), std::string::npos);
   EXPECT_EQ(slurp(tmp / "out" / "table.md").find("people"), std::string::npos);
 }

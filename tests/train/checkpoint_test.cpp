@@ -172,6 +172,9 @@ TEST(Checkpoint, AChangedByteIsRefusedNamingTheDataset) {
   EXPECT_EQ(train::read_checkpoint_header(path).episodes, 3);
   const std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(err, "cdds: warning: " + path +
+                     ": no file digest (written before cdds wrote them), read by HDF5 "
+                     "unverified; the next checkpoint of the run will have one\n"
+                     "cdds: warning: " + path +
                      ": no content checksum (written before cdds checked them), loaded "
                      "unverified; the next checkpoint of the run will have one\n");
   fs::remove_all(dir);

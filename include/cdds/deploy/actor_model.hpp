@@ -77,6 +77,16 @@ struct ActorModel {
   // "Checksums") as load_actor found it; "" for a file written before checksums, or a model
   // not loaded from a file. save_actor writes a new one.
   std::string content_sha256;
+  // The file's verified whole-file digest (its HDF5 user block, docs/formats.md, "File
+  // digest"); "" for a file written before digests, or a model not loaded from a file.
+  std::string file_sha256;
+};
+
+// How load_actor treats a file without a whole-file digest.
+struct LoadOptions {
+  // true: such a file is refused before HDF5 reads it (an InputError); false: it loads with one
+  // warning line on stderr. cdds's `--require-digest` (io::require_file_digests) adds true.
+  bool require_digest = false;
 };
 
 // Entries of the observation the actor takes: lidar_bins + 4 + lidar_bins per history lag.
@@ -100,10 +110,12 @@ void validate_actor(const ActorModel& model, const std::string& source);
 // h5_checksum.hpp). InputError if the model is invalid, RuntimeError if the file cannot be
 // written. An empty meta.obs_layout is derived from the bins.
 void save_actor(const std::string& path, const ActorModel& model);
-// Reads, verifies and validates an actor.h5. InputError naming the file and the bad item
-// (missing layer, shape mismatch, wrong format attribute, a dataset whose content does not
-// match its checksum, unknown activation, bad metadata, corrupt file). A file without
-// checksums (written before them) loads with one warning line on stderr.
-ActorModel load_actor(const std::string& path);
+// Reads, verifies and validates an actor.h5: first the whole-file digest, with plain reads (a
+// file that does not match it is refused before HDF5 reads it), then through HDF5. InputError
+// naming the file and the bad item (file digest, missing layer, shape mismatch, wrong format
+// attribute, a dataset whose content does not match its checksum, unknown activation, bad
+// metadata, corrupt file). A file without a digest or without checksums (written before them)
+// loads with one warning line on stderr for each, unless options.require_digest.
+ActorModel load_actor(const std::string& path, const LoadOptions& options = {});
 
 }  // namespace cdds::deploy

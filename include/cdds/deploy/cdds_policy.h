@@ -23,8 +23,22 @@ extern "C" {
 typedef struct cdds_policy cdds_policy;
 
 /* Loads and validates an actor.h5. Returns NULL on failure and writes a one-line,
- * NUL-terminated message into err (truncated to err_len bytes; err may be NULL). */
+ * NUL-terminated message into err (truncated to err_len bytes; err may be NULL). The file's
+ * whole-file digest (docs/formats.md, "File digest") is checked first, with plain reads: a file
+ * that does not match it is refused before HDF5 reads any of it. A file without a digest
+ * (written before them) loads, with a warning line on stderr. */
 cdds_policy* cdds_policy_load(const char* path, char* err, size_t err_len);
+
+/* Flags of cdds_policy_load_flags. */
+#define CDDS_POLICY_REQUIRE_DIGEST 1u /* refuse a file without a digest, before HDF5 reads it */
+
+/* cdds_policy_load with flags (0 or CDDS_POLICY_REQUIRE_DIGEST); an unknown flag bit is
+ * refused (NULL and a message). */
+cdds_policy* cdds_policy_load_flags(const char* path, unsigned flags, char* err, size_t err_len);
+
+/* 1 if the handle's file carried a whole-file digest that matched, 0 if it had none (or the
+ * handle is NULL). */
+int cdds_policy_digest_verified(const cdds_policy* policy);
 
 /* One control step, called once per control period. bins_or_scan holds n floats: either the
  * lidar_bins bin minima (n == lidar_bins) or a raw scan (n == lidar_beams), beam 0 on the right.

@@ -27,8 +27,8 @@ class Policy {
  public:
   // Validates the model (InputError naming "actor" as the source on a bad model).
   explicit Policy(ActorModel model);
-  // load_actor(path), then the Policy.
-  static Policy load(const std::string& path);
+  // load_actor(path, options), then the Policy.
+  static Policy load(const std::string& path, const LoadOptions& options = {});
 
   // `bins`: lidar_bins minima (m); speeds in m/s and rad/s. Applies the output filter and the
   // authority arbitration of the model's meta (observation.hpp). InputError if the model has a

@@ -22,16 +22,21 @@
 #include <vector>
 
 #include "cdds/core/error.hpp"
+#include "cdds/io/file_digest.hpp"
 
 namespace cdds::io {
 
 class H5File {
  public:
-  // Creates (truncating) a file for writing. RuntimeError if it cannot be created.
-  static H5File create(const std::string& path);
-  // Opens an existing file read-only. A missing, truncated, corrupt or non-HDF5 file is an
-  // InputError "<path>: not a readable HDF5 file (...)".
-  static H5File open_read(const std::string& path);
+  // Creates (truncating) a file for writing, with an HDF5 user block of `user_block` bytes (0:
+  // none; else a power of two >= 512) that HDF5 leaves alone (AtomicH5Writer writes the file's
+  // digest there). RuntimeError if it cannot be created.
+  static H5File create(const std::string& path, size_t user_block = 0);
+  // Opens an existing file read-only, after checking its whole-file digest with plain reads
+  // (file_digest.hpp): a file whose digest does not match, or one without a digest under
+  // DigestRule::kRequire, is an InputError before any HDF5 call on it. A missing, truncated,
+  // corrupt or non-HDF5 file is an InputError "<path>: not a readable HDF5 file (...)".
+  static H5File open_read(const std::string& path, DigestRule rule = DigestRule::kAllowAbsent);
 
   H5File(H5File&& other) noexcept;
   H5File& operator=(H5File&& other) noexcept;
@@ -91,6 +96,9 @@ class H5File {
   // from the data as it was written, or nullptr: write_checksums() needs no second pass over
   // a checkpoint's replay buffer.
   const std::string* written_digest(const std::string& name) const;
+  // What open_read found of the file's digest (present = false for a file of before them, and
+  // for a file opened for writing).
+  const FileDigest& file_digest() const { return file_digest_; }
   bool is_open() const { return id_ >= 0; }
   const std::string& path() const { return path_; }
 
@@ -120,11 +128,13 @@ class H5File {
   // elements, nor a string more bytes, so a corrupt shape is refused before anything is
   // allocated for it (found by fuzzing, docs/results.md).
   uint64_t file_bytes_ = 0;
+  FileDigest file_digest_;
   std::map<std::string, std::string> written_digests_;  // dataset path -> record digest
 };
 
 // Writes `path` atomically: everything goes to "<path>.tmp-<pid>" in the same directory, which
-// commit() flushes, closes and renames over `path`. Until commit() an existing file at `path` is
+// commit() flushes, closes, seals (the whole-file digest into its user block of
+// kUserBlockBytes, file_digest.hpp) and renames over `path`. Until commit() an existing file at `path` is
 // untouched; destroyed without commit() (an exception, a signal handled by unwinding), the
 // temporary file is removed. One writer per path at a time in a process (the temporary's name
 // is derived from the path and the process id).

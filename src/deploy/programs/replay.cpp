@@ -2,8 +2,10 @@
 // writes what it returned, as a recording of the same calls. Runs where the runtime runs (the
 // cross tests run its aarch64 build under qemu and compare with the x86-64 one;
 // tools/count_arm64.py counts its instructions per call).
-//   cdds_replay POLICY.h5 IN.cddsrec OUT.cddsrec
+//   cdds_replay [--require-digest] POLICY.h5 IN.cddsrec OUT.cddsrec
+// --require-digest: refuse a policy file without a whole-file digest (docs/formats.md).
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <string>
 
@@ -12,12 +14,18 @@
 #include "cdds/deploy/recording.hpp"
 
 int main(int argc, char** argv) {
+  cdds::deploy::LoadOptions options;
+  if (argc > 1 && std::strcmp(argv[1], "--require-digest") == 0) {
+    options.require_digest = true;
+    --argc;
+    ++argv;
+  }
   if (argc != 4) {
-    std::fprintf(stderr, "usage: cdds_replay POLICY.h5 IN.cddsrec OUT.cddsrec\n");
+    std::fprintf(stderr, "usage: cdds_replay [--require-digest] POLICY.h5 IN.cddsrec OUT.cddsrec\n");
     return 2;
   }
   try {
-    cdds::deploy::Policy policy = cdds::deploy::Policy::load(argv[1]);
+    cdds::deploy::Policy policy = cdds::deploy::Policy::load(argv[1], options);
     const cdds::deploy::Recording in = cdds::deploy::read_recording(argv[2]);
     if (in.beams != policy.meta().lidar_beams) {
       throw cdds::InputError(std::string(argv[2]) + ": scans of " + std::to_string(in.beams) +
