@@ -5,14 +5,15 @@
 # (build-fuzz/tests/fuzz/corpus_<name>/, kept between runs), logging to
 # build-fuzz/tests/fuzz/<name>.log, then prints each target's last stats line (executions,
 # coverage, features, corpus); findings (crash-*, timeout-*, leak-*) stay in build-fuzz/tests/fuzz/.
-# Usage: tools/fuzz.sh [SECONDS [TARGET ...]]   (targets: config world sweep_space actor_file policy_act)
+# Usage: tools/fuzz.sh [SECONDS [TARGET ...]]   (targets: config world sweep_space actor_file policy_act
+#   scan_mapping joystick)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/install-deps.sh
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Release -DCDDS_FUZZ=ON \
   -DCDDS_BUILD_TESTS=OFF > build-fuzz.cmake.log 2>&1 || { cat build-fuzz.cmake.log; exit 1; }
 rm -f build-fuzz.cmake.log
-targets=(config world sweep_space actor_file policy_act)
+targets=(config world sweep_space actor_file policy_act scan_mapping joystick)
 cmake --build build-fuzz -j"$(nproc)" --target "${targets[@]/#/fuzz_}"
 if [ $# -eq 0 ]; then
   cd build-fuzz && exec ctest --output-on-failure -L fuzz

@@ -30,3 +30,6 @@ cdds_fuzz_target(world LIBS cdds_sim)
 cdds_fuzz_target(sweep_space LIBS cdds_core)
 cdds_fuzz_target(actor_file LIBS cdds_policy)
 cdds_fuzz_target(policy_act LIBS cdds_policy)
+# The ROS adapter's plain-C++ parts (cdds/ros/scan_mapping.hpp, joystick.hpp; no ROS needed).
+cdds_fuzz_target(scan_mapping LIBS cdds_ros)
+cdds_fuzz_target(joystick LIBS cdds_ros)
