@@ -78,6 +78,7 @@ target_names="none,dropout30,burst10,incidence70,glass100,latency1,latency1arriv
 repo=$(cd "$(dirname "$0")/.." && pwd)
 out="" policy=$repo/policies/cdds_default.h5 levels=all runs=50 stress_runs=50 seed=11
 controllers="cdds,unguarded,guard_only,vfh,brs" threads=1 cdds=$repo/build/cdds
+[ -f "$repo/CMakeLists.txt" ] || cdds=$(cd "$repo/../.." && pwd)/bin/cdds  # installed: PREFIX/share/cdds/tools/
 while [ $# -gt 0 ]; do
   case $1 in
     --policy | --levels | --runs | --stress-runs | --seed | --controllers | --threads | --cdds)

@@ -31,6 +31,7 @@ die() {
 
 repo=$(cd "$(dirname "$0")/.." && pwd)
 out="" actors=() runs=50 val_runs=20 stress_runs=50 seed=11 cdds=$repo/build/cdds
+[ -f "$repo/CMakeLists.txt" ] || cdds=$(cd "$repo/../.." && pwd)/bin/cdds  # installed: PREFIX/share/cdds/tools/
 while [ $# -gt 0 ]; do
   case $1 in
     --runs | --val-runs | --stress-runs | --seed | --cdds)

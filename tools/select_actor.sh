@@ -26,6 +26,7 @@ die() {
 
 repo=$(cd "$(dirname "$0")/.." && pwd)
 run="" suite=$repo/worlds/val runs=10 seed=7 jobs=2 cdds=$repo/build/cdds
+[ -f "$repo/CMakeLists.txt" ] || cdds=$(cd "$repo/../.." && pwd)/bin/cdds  # installed: PREFIX/share/cdds/tools/
 while [ $# -gt 0 ]; do
   case $1 in
     --suite | --runs | --seed | --jobs | --cdds)

@@ -104,7 +104,7 @@ if [ $return_mode -eq 1 ]; then
 else
   config=$(abs_path "$config")
   out=$(abs_path "$out")
-  [ -n "$cdds" ] || cdds=$sweep_repo_dir/build/cdds
+  [ -n "$cdds" ] || cdds=$sweep_default_cdds
   cdds=$(abs_path "$cdds")
   [ -x "$cdds" ] || die "--cdds $cdds: not an executable (build it, or pass --cdds)"
   [ -n "$workdir" ] || workdir=$PWD

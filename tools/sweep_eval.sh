@@ -31,6 +31,7 @@ die() {
 repo=$(cd "$(dirname "$0")/.." && pwd)
 dir="" which=latest runs=10 jobs=1 top=5 suite=$repo/worlds/eval widths=0.81:0.81:0.05
 cdds=$repo/build/cdds
+[ -f "$repo/CMakeLists.txt" ] || cdds=$(cd "$repo/../.." && pwd)/bin/cdds  # installed: PREFIX/share/cdds/tools/
 while [ $# -gt 0 ]; do
   case $1 in
     --which | --runs | --jobs | --top | --suite | --widths | --cdds)

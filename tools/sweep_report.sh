@@ -112,8 +112,12 @@ mv "$dir/leaderboard.csv.tmp" "$dir/leaderboard.csv"
 total=$(wc -l < "$rows.sorted")
 n_ok=$(awk -F'\t' '$1 < 2' "$rows.sorted" | wc -l)
 echo "sweep_report: $total trials, $n_ok ok; $dir/leaderboard.csv"
-# The trials' learning curves on one page, in leaderboard order (cdds plot; CDDS or build/cdds).
-cdds_bin=${CDDS:-$(cd "$(dirname "$0")/.." && pwd)/build/cdds}
+# The trials' learning curves on one page, in leaderboard order (cdds plot; CDDS or build/cdds,
+# or PREFIX/bin/cdds when installed in PREFIX/share/cdds/tools/).
+repo=$(cd "$(dirname "$0")/.." && pwd)
+cdds_bin=$repo/build/cdds
+[ -f "$repo/CMakeLists.txt" ] || cdds_bin=$(cd "$repo/../.." && pwd)/bin/cdds
+cdds_bin=${CDDS:-$cdds_bin}
 plotted=()
 while IFS=$'\t' read -r _ _ id _; do
   [ -f "$dir/trials/$id/metrics.csv" ] && plotted+=("$dir/trials/$id")

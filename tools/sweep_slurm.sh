@@ -84,7 +84,7 @@ fi
 check_sets "${sets[@]+"${sets[@]}"}"
 config=$(abs_path "$config")
 out=$(abs_path "$out")
-[ -n "$cdds" ] || cdds=$sweep_repo_dir/build/cdds
+[ -n "$cdds" ] || cdds=$sweep_default_cdds
 cdds=$(abs_path "$cdds")
 [ -x "$cdds" ] || echo "sweep_slurm: warning: $cdds is not an executable here" >&2
 

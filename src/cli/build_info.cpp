@@ -9,4 +9,6 @@ const char* git_revision() { return CDDS_GIT_REVISION; }
 
 const char* instruction_set() { return CDDS_INSTRUCTION_SET; }
 
+const char* version() { return CDDS_VERSION; }
+
 }  // namespace cdds::cli

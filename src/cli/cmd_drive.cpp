@@ -6,7 +6,7 @@ namespace cdds::cli {
 
 void register_drive(CLI::App& app) {
   auto o = std::make_shared<drive::WindowOptions>();
-  o->drive.policy = std::string(CDDS_SOURCE_DIR) + "/policies/cdds_default.h5";
+  o->drive.policy = data_path("policies/cdds_default.h5");
   CLI::App* cmd = app.add_subcommand(
       "drive", "Drive the chair in a window by game controller or keyboard, with assistance");
   cmd->add_option("--world", o->drive.world, "World or scenario file")->required();

@@ -17,6 +17,12 @@ extern int g_exit_code;
 // "unknown"; tools/git_revision.cmake) and its -march flag ("" for none); build_info.cpp.
 const char* git_revision();
 const char* instruction_set();
+// The release, project(VERSION) of CMakeLists.txt (the packages' and the CMake package's too).
+const char* version();
+// A file of the shipped data (policies/, configs/, worlds/) by its path in the checkout:
+// PREFIX/share/cdds/PATH for an installed cdds (PREFIX/bin/cdds), else the checkout's
+// (data_path.cpp).
+std::string data_path(const std::string& path);
 
 void register_scan(CLI::App& app);         // cmd_scan.cpp
 void register_eval(CLI::App& app);         // cmd_eval.cpp

@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
   const char* set = cdds::cli::instruction_set();
   const char* march = set[0] ? set : "no -march flag";
   app.set_version_flag("--version",
-                       std::string("cdds ") + cdds::cli::git_revision() + ", built with " + march);
+                       std::string("cdds ") + cdds::cli::version() + " (" +
+                           cdds::cli::git_revision() + "), built with " + march);
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks: environment, TD3, inference speed");
   bench->require_subcommand(1);
   cdds::cli::register_scan(app);

@@ -83,11 +83,14 @@ TEST(TrainCli, SmokeRunWritesEveryFile) {
             std::string::npos)
       << version.output << " / " << set;
   // And the commit it names is the source tree's at build time, not at configure time (the
-  // tests run right after the build, tools/test.sh): "cdds <12 hex digits>[-dirty], ...".
+  // tests run right after the build, tools/test.sh):
+  // "cdds <version> (<12 hex digits>[-dirty]), ..." (tests/install checks the version).
   const auto head = test::run_command("git -C '" + std::string(CDDS_SOURCE_DIR) +
                                       "' rev-parse --short=12 HEAD");
   const std::string commit = head.exit_code == 0 ? head.output.substr(0, 12) : "unknown";
-  EXPECT_EQ(version.output.rfind("cdds " + commit, 0), 0u) << version.output << " / " << commit;
+  EXPECT_EQ(version.output.rfind("cdds ", 0), 0u) << version.output;
+  EXPECT_NE(version.output.find(" (" + commit), std::string::npos)
+      << version.output << " / " << commit;
   EXPECT_NE(summary.find("\"git_revision\": \"" + commit), std::string::npos) << summary;
   // Without a terminal, progress goes as plain lines.
   EXPECT_NE(r.output.find("100% episode 8 "), std::string::npos) << r.output;

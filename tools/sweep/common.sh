@@ -3,6 +3,10 @@
 
 sweep_tools_dir=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 sweep_repo_dir=$(dirname "$(dirname "$sweep_tools_dir")")
+# The cdds of this checkout, or PREFIX/bin/cdds when installed in PREFIX/share/cdds/tools/.
+sweep_default_cdds=$sweep_repo_dir/build/cdds
+[ -f "$sweep_repo_dir/CMakeLists.txt" ] ||
+  sweep_default_cdds=$(cd "$sweep_repo_dir/../.." && pwd)/bin/cdds
 
 die() {
   echo "sweep: error: $*" >&2
