@@ -3,6 +3,7 @@
 #   cli      the `cdds` binary end to end on tiny inputs
 #   learning seeded short training runs
 #   cross    the runtime cross-built for aarch64, run under qemu (tests/cross, docs/arm64.md)
+#   install  cmake --install, a downstream project, the .deb packages (tests/install, docs/install.md)
 include(GoogleTest)
 
 # cdds_test(<name> LABEL <tier> SOURCES ... LIBS ... [TIMEOUT s] [FIXTURE name])
@@ -30,7 +31,7 @@ endfunction()
 
 # Each area's tests: every *_test.cpp in tests/<area>/ becomes one executable in the unit tier,
 # unless the area's own CMakeLists.txt declares it otherwise.
-foreach(area core io sim env nn rl control eval train deploy ros drive cli sweep cross)
+foreach(area core io sim env nn rl control eval train deploy ros drive cli sweep cross install)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -34,3 +34,11 @@ add_test(NAME cross_native_after_cross
                  ${PROJECT_BINARY_DIR}/native-after-cross)
 set_tests_properties(cross_native_after_cross PROPERTIES LABELS cross FIXTURES_REQUIRED cross
                      TIMEOUT 900)
+
+# The arm64 runtime package (cpack in the cross build), unpacked into a scratch root, and a
+# downstream project cross-built against it and run under qemu (docs/arm64.md, "Package").
+add_test(NAME cross_install_arm64
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_arm64_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CDDS_ARM64_BUILD} ${PROJECT_BINARY_DIR} ${PROJECT_VERSION})
+set_tests_properties(cross_install_arm64 PROPERTIES LABELS cross FIXTURES_REQUIRED cross
+                     TIMEOUT 600)
