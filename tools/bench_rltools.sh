@@ -89,4 +89,4 @@ done
 a=$(median < "$tmp/rlt") b=$(median < "$tmp/cdds")
 echo "cdds mean return over seeds 1-$runs: $(grep -h . "$tmp/ret" | awk '{s+=$1} END {printf "%.1f", s/NR}')"
 echo "RLtools' OpenBLAS core: $(sort -u "$tmp/core" | paste -sd, -)"
-echo "median: RLtools $a s, cdds $b s: cdds is $(awk -v a="$a" -v b="$b" 'BEGIN {printf "%.2f", a / b}')x RLtools' speed"
+echo "median: RLtools $a s, cdds $b s: cdds is $(awk -v a="$a" -v b="$b" 'BEGIN {if (b > 0) printf "%.2f", a / b; else printf "(too fast to time)"}')x RLtools' speed"

@@ -31,6 +31,7 @@ int main() {
     std::fclose(f);
   }
   std::printf("Step: 20000/20000 Mean return: -142.5\n");
+  std::system("sleep 0.05");  // long enough for /usr/bin/time's 10 ms to see (a ratio of 0 / 0 is no median)
 }
 CPP
 # The core OpenBLAS picks here in an environment without the two variables.
@@ -44,6 +45,7 @@ cat > cdds <<'SH'
 #!/usr/bin/env bash
 echo "cdds CORETYPE=${OPENBLAS_CORETYPE:-unset} L2=${OPENBLAS_L2_SIZE:-unset} $*" >> "$BENCH_ANCHORS_LOG"
 echo "seed 1: steps 20000 updates 19900 time 1.5 s eval_mean -141.0 eval_std 80.0"
+sleep 0.05
 SH
 chmod +x cdds
 
