@@ -18,6 +18,17 @@
 
 namespace cdds::fuzz {
 
+// Reads n bytes of a binary input into out, zero-filled past its end (the targets that read
+// raw numbers rather than a document).
+inline void take(const uint8_t*& data, size_t& size, void* out, size_t n) {
+  if (n == 0) return;  // out may be an empty vector's null data()
+  const size_t k = n < size ? n : size;
+  std::memset(out, 0, n);
+  if (k > 0) std::memcpy(out, data, k);
+  data += k;
+  size -= k;
+}
+
 // "<document>\n%%\n<override>\n<override>...": the text before the first "\n%%\n" line is the
 // document, each line after it one "key.path=value" override.
 struct DocumentAndOverrides {

@@ -18,18 +18,11 @@
 #include <vector>
 
 #include "cdds/ros/joystick.hpp"
+#include "fuzz_input.hpp"
 
 namespace {
 
-// Reads n bytes from the input, zero-filled past its end.
-void take(const uint8_t*& data, size_t& size, void* out, size_t n) {
-  if (n == 0) return;  // out may be an empty vector's null data()
-  const size_t k = n < size ? n : size;
-  std::memset(out, 0, n);
-  if (k > 0) std::memcpy(out, data, k);
-  data += k;
-  size -= k;
-}
+using cdds::fuzz::take;
 
 [[noreturn]] void finding(const std::string& what) {
   std::fprintf(stderr, "fuzz: %s\n", what.c_str());

@@ -26,20 +26,12 @@
 
 namespace {
 
+using cdds::fuzz::take;
+
 cdds::deploy::Policy& shipped() {
   static cdds::deploy::Policy p =
       cdds::deploy::Policy::load(CDDS_SOURCE_DIR "/policies/cdds_default.h5");
   return p;
-}
-
-// Reads n bytes from the input, zero-filled past its end.
-void take(const uint8_t*& data, size_t& size, void* out, size_t n) {
-  if (n == 0) return;  // out may be an empty vector's null data()
-  const size_t k = n < size ? n : size;
-  std::memset(out, 0, n);
-  if (k > 0) std::memcpy(out, data, k);
-  data += k;
-  size -= k;
 }
 
 [[noreturn]] void finding(const char* what, int i, float v) {
